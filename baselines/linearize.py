@@ -1,0 +1,138 @@
+"""Linearise a body about upright with its foot pinned to the ground (thesis 5.8).
+
+The thesis designs every balance controller on a model whose foot is attached
+to the ground by a revolute joint: a double inverted pendulum for the 2-link
+monoped, a triple one for the 3-link, and for the 4-link a triple pendulum
+standing on a fixed foot with the ankle torque as an extra input (5.8).  This
+module builds that model numerically from the body's own URDF: the pendulum's
+coordinates are the absolute angles of the links from the pin up to the body
+(3.1), every other link keeps its upright pose, the hip position follows from
+the pin, and PyBullet supplies the mass matrix and the gravity forces
+(``calculateMassMatrix`` and ``calculateInverseDynamics`` with zero rates and
+accelerations).  Reduced by the velocity map ``qd = T(theta) theta_d``::
+
+    (T' M T) theta_dd + T' G(q(theta)) + T' D T theta_d = T' S u
+
+which is linearised by central differences into ``x_d = A x + B u`` with the
+state ordered as the thesis prints its gains: angle then rate of each link
+from the pin upward (6.1.1: leg, body).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+from pybullet_utils import bullet_client
+
+from bipeds.envs.kinematics import PlanarKinematics
+from bipeds.urdf.generate import body_urdf
+from bipeds.urdf.parameters import GRAVITY, BodyParameters
+
+STEP = 1e-5  # rad, central-difference step
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """``x_d = A x + B u`` about the pinned upright equilibrium."""
+
+    A: np.ndarray
+    B: np.ndarray
+    states: tuple[str, ...]  # e.g. ("theta_leg", "dtheta_leg", "theta_torso", "dtheta_torso")
+    inputs: tuple[str, ...]  # joint names, from the pin upward
+    links: tuple[str, ...]  # pendulum links, from the pin upward
+    equilibrium: dict  # absolute angle of every pendulum link at equilibrium
+
+
+def pendulum_links(params: BodyParameters) -> tuple[str, ...]:
+    """Links of the pinned pendulum, from the pin up to the body (5.8)."""
+    if params.pinned_at in {pad.name for pad in params.pads}:
+        name = next(pad.parent for pad in params.pads if pad.name == params.pinned_at)
+    else:  # pinned at a joint: the pendulum starts at that joint's parent
+        name = next(s.parent for s in params.segments if s.joint == params.pinned_at)
+    chain = []
+    while name is not None:
+        seg = params.segment(name)
+        if seg.length > 0.0:
+            chain.append(seg.name)
+        name = seg.parent
+    return tuple(chain)
+
+
+def pin_point(params: BodyParameters) -> tuple[str, float]:
+    """(link, distance along its axis) of the pinned point: a pad's tip or a joint."""
+    for pad in params.pads:
+        if pad.name == params.pinned_at:
+            return pad.parent, params.pad_center(pad)[0] + pad.radius
+    seg = next(s for s in params.segments if s.joint == params.pinned_at)
+    return seg.name, 0.0
+
+
+def pinned_model(params: BodyParameters) -> LinearModel:
+    """The thesis' pinned-foot linear model of ``params`` (see module docstring)."""
+    client = bullet_client.BulletClient(p.DIRECT)
+    handle, path = tempfile.mkstemp(suffix=".urdf")
+    try:
+        with os.fdopen(handle, "w") as f:
+            f.write(body_urdf(params))
+        robot = client.loadURDF(path, useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE)
+        client.setGravity(0.0, 0.0, -GRAVITY)
+        infos = [client.getJointInfo(robot, j) for j in range(client.getNumJoints(robot))]
+        joint_names = tuple(i[1].decode() for i in infos if i[2] != p.JOINT_FIXED)
+        return _linearise(params, joint_names,
+                          mass_matrix=lambda q: np.array(client.calculateMassMatrix(robot, list(q))),
+                          gravity=lambda q: np.array(client.calculateInverseDynamics(
+                              robot, list(q), [0.0] * len(q), [0.0] * len(q))))
+    finally:
+        os.unlink(path)
+        client.disconnect()
+
+
+def _linearise(params, joint_names, mass_matrix, gravity) -> LinearModel:
+    kin = PlanarKinematics(params, joint_names)
+    links = pendulum_links(params)
+    equilibrium = {name: params.segment(name).angle for name in links}
+    held = {s.name: s.angle for s in params.segments if s.length > 0.0 and s.name not in links}
+    pin_link, pin_along = pin_point(params)
+    column = {name: k for k, name in enumerate(joint_names)}
+
+    def q_of(theta: np.ndarray) -> np.ndarray:
+        q = kin.joint_vector(0.0, 0.0, {**held, **dict(zip(links, theta))})
+        x, z, _, _ = kin.point(kin.frames(q), pin_link, pin_along)
+        q[0], q[1] = -x, -z  # the pin stays at the origin
+        return q
+
+    def velocity_map(theta: np.ndarray) -> np.ndarray:
+        columns = [(q_of(theta + STEP * e) - q_of(theta - STEP * e)) / (2 * STEP) for e in np.eye(len(theta))]
+        return np.array(columns).T
+
+    theta0 = np.array([equilibrium[n] for n in links])
+    T = velocity_map(theta0)
+    M = T.T @ mass_matrix(q_of(theta0)) @ T
+
+    def generalised_gravity(theta):
+        return velocity_map(theta).T @ gravity(q_of(theta))
+
+    stiffness = np.array([(generalised_gravity(theta0 + STEP * 10 * e) - generalised_gravity(theta0 - STEP * 10 * e))
+                          / (2 * STEP * 10) for e in np.eye(len(links))]).T
+
+    inputs = [s.joint for s in params.segments if s.kind == "revolute" and s.joint and s.torque_limit > 0]
+    inputs.sort(key=lambda j: -[s.joint for s in params.segments].index(j))  # from the pin upward
+    S = np.zeros((len(joint_names), len(inputs)))
+    damping = np.zeros(len(joint_names))
+    for k, joint in enumerate(inputs):
+        S[column[joint], k] = 1.0
+        damping[column[joint]] = next(s.damping for s in params.segments if s.joint == joint)
+    M_inv = np.linalg.inv(M)
+    n = len(links)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -M_inv @ stiffness
+    A[n:, n:] = -M_inv @ (T.T @ np.diag(damping) @ T)
+    B = np.vstack([np.zeros((n, len(inputs))), M_inv @ T.T @ S])
+    order = [i for k in range(n) for i in (k, n + k)]  # angle, rate per link
+    states = tuple(name for link in links for name in (f"theta_{link}", f"dtheta_{link}"))
+    return LinearModel(A[np.ix_(order, order)], B[order], states, tuple(inputs), links, equilibrium)

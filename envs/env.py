@@ -1,0 +1,235 @@
+"""The environment: one body, one task and one terrain in a private PyBullet client."""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+
+import gymnasium as gym
+import numpy as np
+import pybullet as p
+from gymnasium import spaces
+from pybullet_utils import bullet_client
+
+from bipeds.envs import posture
+from bipeds.envs.body import Body
+from bipeds.envs.tasks import REWARD_WEIGHTS, TASKS, reward_terms
+from bipeds.envs.terrain import Terrain, _range
+from bipeds.urdf.generate import body_urdf, urdf_path
+from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, body_parameters
+
+MAX_RATE = 100.0  # m/s or rad/s: any joint faster than this is a physics blow-up
+
+
+class BipedEnv(gym.Env):
+    """A planar monoped or biped of Troy (1995) on PyBullet.
+
+    **Action** (``Box(-1, 1)``): one entry per actuated revolute joint (in
+    ``torque_joint_names`` order, scaled by the body's ``torque_limits`` in
+    N m), then one per kinematic leg extension (-1 .. 0 .. 1 mapped linearly
+    onto its travel ``EXTENSION_RANGE``, 0 = no extension, servoed in position).
+
+    **Observation** (``Box(float32)``, names in ``observation_names``): the
+    generalised positions ``q`` of every movable joint — hip x and z (m), the
+    body link's pitch (rad, 0 = upright), the relative joint angles (rad) and
+    extensions (m) — then their velocities ``qd``, then one 0/1 ground-contact
+    flag per foot pad.  The thesis' absolute angles follow from ``q``
+    (``body.absolute_angles``) and are also in ``info["link_angles"]``.
+
+    **Time**: physics steps of ``physics_dt`` seconds, ``frame_skip`` of them
+    per control step (``dt = physics_dt * frame_skip``).
+
+    **Episode end**: ``terminated`` on a fall (a non-pad link touches the
+    ground, or the body tips past ``posture.FALL_ANGLE``) unless
+    ``terminate_when_fallen=False``, and always on a physics blow-up (a
+    non-finite state or a joint faster than ``MAX_RATE``); ``info`` then holds
+    ``termination_reason``.  ``truncated`` is the registered time limit only.
+
+    **Info**: ``is_success`` (balanced and still now, see
+    :mod:`bipeds.envs.posture`), ``reward_<term>`` (summing to the reward),
+    ``time``, ``com`` / ``com_velocity`` (x, z), ``link_angles`` /
+    ``link_rates`` (thesis convention, ``link_names`` order), ``pad_forces``
+    (ground force on each pad, (Fx, Fz) in N), ``pad_contact``, ``torques``
+    (N m applied), ``slope_deg``, ``mu``.
+
+    Keyword arguments: ``mu`` and ``slope_deg`` (numbers or ``(low, high)``
+    ranges, see :class:`~bipeds.envs.terrain.Terrain`), ``scenario`` and the
+    task's own parameters (:mod:`bipeds.envs.tasks`), ``link_masses`` /
+    ``link_lengths`` (dicts overriding the thesis table; the URDF is
+    regenerated), ``reward_weights``, ``terminate_when_fallen``,
+    ``physics_dt``, ``frame_skip``, ``render_mode`` (``"rgb_array"``: the
+    headless TinyRenderer; ``"human"``: the PyBullet GUI), ``width``, ``height``.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
+
+    def __init__(self, body: str = "m2d-2link", task: str = "drop", *, render_mode: str | None = None,
+                 mu=1.0, slope_deg=None, physics_dt: float = 1.0 / 240.0, frame_skip: int = 4,
+                 link_masses: dict | None = None, link_lengths: dict | None = None,
+                 terminate_when_fallen: bool = True, reward_weights: dict | None = None,
+                 width: int = 320, height: int = 240, **task_kwargs):
+        if task not in TASKS:
+            raise ValueError(f"task must be one of {sorted(TASKS)}, got {task!r}")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
+        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
+            raise ValueError(f"frame_skip must be an integer in [1, 100], got {frame_skip!r}")
+        physics_dt = _range("physics_dt", physics_dt, 1e-4, 0.02)[0]
+        for name, value in (("width", width), ("height", height)):
+            if isinstance(value, bool) or not isinstance(value, int) or not 16 <= value <= 4096:
+                raise ValueError(f"{name} must be an integer in [16, 4096], got {value!r}")
+        self.params = body_parameters(body).with_changes(link_masses, link_lengths)
+        self.task = TASKS[task](**task_kwargs)
+        self.terrain = Terrain(self.task.default_slope_deg if slope_deg is None else slope_deg, mu)
+        self.reward_weights = self._weights(reward_weights)
+        self.terminate_when_fallen = bool(terminate_when_fallen)
+        self.physics_dt, self.frame_skip = physics_dt, frame_skip
+        self.dt = physics_dt * frame_skip
+        self.render_mode, self.width, self.height = render_mode, width, height
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
+
+        self._client = bullet_client.BulletClient(p.GUI if render_mode == "human" else p.DIRECT)
+        client = self._client
+        client.setGravity(0.0, 0.0, -GRAVITY)
+        client.setPhysicsEngineParameter(fixedTimeStep=physics_dt, numSubSteps=0)
+        self.ground = self.terrain.build(client)
+        self.body = self._load_body(client, link_masses or link_lengths)
+        for link in [-1, *self.body.link_index.values()]:
+            client.changeDynamics(self.body.id, link, lateralFriction=1.0, restitution=0.0)
+        self._saved = client.saveState()
+
+        n_act = len(self.body.torque_joints) + len(self.body.servo_joints)
+        self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
+        n = len(self.body.movable)
+        self.observation_names = (
+            [f"q_{j}" for j in self.body.joint_names] + [f"qd_{j}" for j in self.body.joint_names]
+            + [f"contact_{pad}" for pad in self.body.pad_names]
+        )
+        self.observation_space = spaces.Box(-np.inf, np.inf, (2 * n + len(self.body.pad_names),), np.float32)
+        self.torque_joint_names = tuple(s.joint for s in self.body.torque_segments)
+        self._torques = np.zeros(len(self.body.torque_joints))
+        self._reading = None
+        self.time = 0.0
+
+    # -- construction helpers -------------------------------------------------
+    @staticmethod
+    def _weights(weights: dict | None) -> dict[str, float]:
+        if weights is None:
+            return dict(REWARD_WEIGHTS)
+        unknown = set(weights) - set(REWARD_WEIGHTS)
+        if unknown:
+            raise ValueError(f"reward_weights: unknown terms {sorted(unknown)}; terms are {sorted(REWARD_WEIGHTS)}")
+        merged = {**REWARD_WEIGHTS, **weights}
+        if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in merged.values()) or sum(merged.values()) <= 0:
+            raise ValueError(f"reward_weights must be finite, >= 0 and not all zero, got {weights!r}")
+        total = sum(merged.values())
+        return {k: float(v) / total for k, v in merged.items()}
+
+    def _load_body(self, client, customised: bool) -> Body:
+        if not customised:
+            return Body(client, self.params, urdf_path(self.params.key))
+        handle, path = tempfile.mkstemp(suffix=".urdf", prefix=f"{self.params.key}-")
+        try:
+            with os.fdopen(handle, "w") as f:
+                f.write(body_urdf(self.params))
+            return Body(client, self.params, path)
+        finally:
+            os.unlink(path)
+
+    # -- gymnasium API ----------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self._client.restoreState(self._saved)
+        self.terrain.reset(self.np_random)
+        q, qd = self.task.initial_state(self.body, self.terrain, self.np_random)
+        self.body.set_state(q, qd)
+        self.time = 0.0
+        self._torques[:] = 0.0
+        self._reading = self.body.read(self.ground)
+        return self._observation(), self._info(self._reading, dict.fromkeys(self.reward_weights, 0.0))
+
+    def step(self, action):
+        action = self._check_action(action)
+        body, client = self.body, self._client
+        n_torque = len(body.torque_joints)
+        self._torques = action[:n_torque] * body.torque_limits
+        if body.servo_joints:
+            targets = np.where(action[n_torque:] < 0, -EXTENSION_RANGE[0], EXTENSION_RANGE[1]) * action[n_torque:]
+            client.setJointMotorControlArray(body.id, body.servo_joints, p.POSITION_CONTROL, targetPositions=targets,
+                                             forces=[EXTENSION_FORCE] * len(targets))
+        torques = self._torques.tolist()
+        torso = body.link_index[self.params.segments[0].name]
+        for k in range(self.frame_skip):
+            client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
+            push = self.task.external_force(self.time + k * self.physics_dt)
+            if push:
+                client.applyExternalForce(body.id, torso, [push, 0.0, 0.0], [0.0, 0.0, 0.0], p.LINK_FRAME)
+            client.stepSimulation()
+        self.time += self.dt
+        reading = self._reading = body.read(self.ground)
+
+        blown_up = not (np.all(np.isfinite(reading.q)) and np.all(np.isfinite(reading.qd))) or (
+            np.max(np.abs(reading.qd)) > MAX_RATE)
+        if blown_up:
+            reason = "physics blow-up: non-finite or runaway joint state"
+            weighted = dict.fromkeys(self.reward_weights, 0.0)
+        else:
+            reason = posture.fall_reason(reading) if self.terminate_when_fallen else None
+            terms = reward_terms(reading, action)
+            weighted = {k: self.reward_weights[k] * v for k, v in terms.items()}
+        info = self._info(reading, weighted)
+        if reason is not None:
+            info["termination_reason"] = reason
+            info["is_success"] = False
+        observation = np.zeros(self.observation_space.shape, np.float32) if blown_up else self._observation()
+        if self.render_mode == "human":
+            self.render()
+        return observation, float(sum(weighted.values())), reason is not None, False, info
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to make()")
+            return None
+        x, z = self._reading.com if self._reading is not None else (0.0, 1.0)
+        view = self._client.computeViewMatrixFromYawPitchRoll([float(x), 0.0, float(z)], 4.0, 0.0, -5.0, 0.0, 2)
+        projection = self._client.computeProjectionMatrixFOV(60.0, self.width / self.height, 0.05, 50.0)
+        if self.render_mode == "human":
+            self._client.resetDebugVisualizerCamera(4.0, 0.0, -5.0, [float(x), 0.0, float(z)])
+            return None
+        _, _, rgba, _, _ = self._client.getCameraImage(self.width, self.height, view, projection,
+                                                       renderer=p.ER_TINY_RENDERER)
+        return np.asarray(rgba, np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
+
+    def close(self):
+        if getattr(self, "_client", None) is not None:
+            self._client.disconnect()
+            self._client = None
+
+    # -- internals ---------------------------------------------------------------
+    def _check_action(self, action) -> np.ndarray:
+        try:
+            action = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"action must be an array of {self.action_space.shape[0]} numbers, got {action!r}") from None
+        if action.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {action.shape}")
+        if not np.all(np.isfinite(action)):
+            raise ValueError(f"action must be finite (no NaN or inf), got {action}")
+        return np.clip(action, -1.0, 1.0)
+
+    def _observation(self) -> np.ndarray:
+        r = self._reading
+        return np.concatenate([r.q, r.qd, r.pad_contact]).astype(np.float32)
+
+    def _info(self, reading, weighted: dict[str, float]) -> dict:
+        info = {f"reward_{k}": v for k, v in weighted.items()}
+        info.update(
+            time=self.time,
+            is_success=posture.is_balanced(reading) and posture.fall_reason(reading) is None,
+            com=reading.com, com_velocity=reading.com_velocity,
+            link_angles=reading.link_angles, link_rates=reading.link_rates,
+            pad_forces=reading.pad_forces, pad_contact=reading.pad_contact,
+            torques=self._torques.copy(), slope_deg=self.terrain.slope_deg, mu=self.terrain.mu,
+        )
+        return info

@@ -1,0 +1,100 @@
+"""Planar forward kinematics from the parameter table alone.
+
+Model-based controllers sense only through the observation (the joint vector
+``q`` and its rate ``qd``); this turns them into the thesis' quantities: the
+absolute link angles (3.1), the composite centre of mass and its velocity
+(4.2.1, "Composite body properties") and points on the links (foot pads, the
+pinned point of 5.8).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bipeds.urdf.parameters import BodyParameters
+
+
+class PlanarKinematics:
+    """Forward kinematics of ``params`` for joint vectors ordered as ``joint_names``."""
+
+    def __init__(self, params: BodyParameters, joint_names: tuple[str, ...]):
+        self.params = params
+        self.joint_names = tuple(joint_names)
+        self._column = {name: k for k, name in enumerate(self.joint_names)}
+        self.total_mass = params.total_mass
+
+    def joint_vector(self, hip_x: float, hip_z: float, angles: dict[str, float], extension: float = 0.0) -> np.ndarray:
+        """The joint vector placing the hip at (x, z) with the given absolute angles.
+
+        ``angles`` maps link names to thesis angles (Tables 6.2, 6.4, 6.6 list
+        initial conditions this way); a link left out keeps its zero-pose
+        angle relative to its parent; every extension is set to ``extension``.
+        """
+        named = {s.name for s in self.params.segments if s.length > 0.0}
+        unknown = set(angles) - named
+        if unknown:
+            raise ValueError(f"angles: {self.params.key} has no links {sorted(unknown)}; links are {sorted(named)}")
+        q = np.zeros(len(self.joint_names))
+        q[0], q[1] = hip_x, hip_z
+        absolute = {}
+        for seg in self.params.segments:
+            if seg.parent is None:
+                absolute[seg.name] = angles.get(seg.name, seg.angle)
+                q[self._column["root_pitch"]] = absolute[seg.name] - seg.angle
+                continue
+            k = self._column[seg.joint]
+            if seg.kind == "prismatic":
+                absolute[seg.name] = absolute[seg.parent]
+                q[k] = extension
+                continue
+            relative_zero = seg.angle - self.params.segment(seg.parent).angle
+            absolute[seg.name] = angles.get(seg.name, absolute[seg.parent] + relative_zero)
+            q[k] = absolute[seg.name] - absolute[seg.parent] - relative_zero
+        return q
+
+    def frames(self, q: np.ndarray, qd: np.ndarray | None = None) -> dict[str, tuple]:
+        """Per segment: (origin x, z, angle, origin vx, vz, angular rate)."""
+        qd = np.zeros_like(q) if qd is None else qd
+        out = {}
+        for seg in self.params.segments:
+            if seg.parent is None:
+                k = self._column["root_pitch"]
+                out[seg.name] = (q[0], q[1], seg.angle + q[k], qd[0], qd[1], qd[k])
+                continue
+            px, pz, pa, pvx, pvz, pw = out[seg.parent]
+            at = self.params.attach_point(seg)
+            k = self._column[seg.joint]
+            c, s = math.cos(pa), math.sin(pa)
+            x, z = px + at * c, pz + at * s
+            vx, vz = pvx - at * pw * s, pvz + at * pw * c
+            if seg.kind == "prismatic":  # slides along the parent's axis
+                out[seg.name] = (x + q[k] * c, z + q[k] * s, pa,
+                                 vx + qd[k] * c - q[k] * pw * s, vz + qd[k] * s + q[k] * pw * c, pw)
+            else:
+                parent_zero = self.params.segment(seg.parent).angle
+                out[seg.name] = (x, z, pa + seg.angle - parent_zero + q[k], vx, vz, pw + qd[k])
+        return out
+
+    def absolute_angles(self, q: np.ndarray) -> dict[str, float]:
+        """Thesis absolute angle of every link with length, by name."""
+        frames = self.frames(q)
+        return {s.name: frames[s.name][2] for s in self.params.segments if s.length > 0.0}
+
+    def point(self, frames: dict, link: str, along: float, below: float = 0.0) -> tuple[float, float, float, float]:
+        """Position and velocity (x, z, vx, vz) of a point fixed on ``link``."""
+        x, z, a, vx, vz, w = frames[link]
+        c, s = math.cos(a), math.sin(a)
+        rx, rz = along * c + below * s, along * s - below * c
+        return x + rx, z + rz, vx - w * rz, vz + w * rx
+
+    def center_of_mass(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Composite centre of mass (x, z) and its velocity."""
+        frames = self.frames(q, qd)
+        position, velocity = np.zeros(2), np.zeros(2)
+        for seg in self.params.segments:
+            x, z, vx, vz = self.point(frames, seg.name, seg.com)
+            position += seg.mass * np.array([x, z])
+            velocity += seg.mass * np.array([vx, vz])
+        return position / self.total_mass, velocity / self.total_mass

@@ -1,0 +1,142 @@
+"""Tasks: the reset distribution, the reward terms and the push schedule.
+
+One task class serves every body it makes sense for.  Rewards are
+dm_control-style tolerance terms in [0, 1], weighted to sum to at most 1 per
+step; success and falling are defined once, in :mod:`bipeds.envs.posture`.
+
+* ``drop`` (thesis 6.1): released above the ground; scenarios ``"thesis"``
+  (Tables 6.2, 6.4, 6.6: launched at 2 m/s forward, 5 m/s up), ``"still"``
+  (the thesis pose, no velocity, 0.5 m higher) and ``"random"`` (seeded:
+  clearance ``drop_height``, velocities ``vx_range`` / ``vz_range``, angle noise
+  ``reset_noise_scale`` about the thesis pose).
+* ``balance`` (6.2): standing on the foot near equilibrium; scenario
+  ``"random"`` perturbs every link angle and rate by ``reset_noise_scale`` and
+  pushes the body link with a horizontal impulse drawn from ``push_impulse``
+  (N s, random sign) at a time drawn from ``push_time``; ``"still"`` stands
+  exactly upright, unpushed.
+* ``incline`` (6.1): ``drop`` onto a slope (``slope_deg`` defaults to 5).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bipeds.envs import posture
+from bipeds.envs.rewards import tolerance
+from bipeds.envs.scenarios import THESIS_DROPS
+from bipeds.envs.terrain import _range
+
+REWARD_WEIGHTS = {"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15}
+PUSH_DURATION = 0.1  # s over which a push impulse is spread
+STILL_DROP_RAISE = 0.5  # m the "still" drop is raised above the thesis height
+
+
+def reward_terms(reading, action: np.ndarray) -> dict[str, float]:
+    """Unweighted tolerance terms in [0, 1] for balancing (all tasks here)."""
+    return {
+        "upright": tolerance(posture.upright_error(reading), (0.0, 0.05), margin=0.5),
+        "over_support": tolerance(posture.cg_offset(reading), (0.0, 0.02), margin=0.3),
+        "still": tolerance(float(np.hypot(*reading.com_velocity)), (0.0, 0.05), margin=1.0),
+        "effort": tolerance(float(np.sqrt(np.mean(np.square(action)))), (0.0, 0.0), margin=1.0),
+    }
+
+
+class Task:
+    """Base task; subclasses define ``scenarios`` and ``initial_state``."""
+
+    name = ""
+    scenarios: tuple[str, ...] = ()
+    duration = 5.0  # s, the registered time limit
+    default_slope_deg = 0.0
+
+    def __init__(self, scenario: str = "random", reset_noise_scale: float = 0.05):
+        if scenario not in self.scenarios:
+            raise ValueError(f"scenario must be one of {list(self.scenarios)} for task {self.name!r}, got {scenario!r}")
+        self.scenario = scenario
+        self.reset_noise_scale = _range("reset_noise_scale", reset_noise_scale, 0.0, 0.5)[0]
+        self.push_force = 0.0
+        self.push_window = (math.inf, math.inf)
+
+    def external_force(self, t: float) -> float:
+        """Horizontal force (N) on the body link's centre of mass at time ``t``."""
+        start, end = self.push_window
+        return self.push_force if start <= t < end else 0.0
+
+    def initial_state(self, body, terrain, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        raise NotImplementedError
+
+    @staticmethod
+    def _place(body, terrain, q: np.ndarray, qd: np.ndarray, clearance: float) -> tuple[np.ndarray, np.ndarray]:
+        """Shift ``q`` vertically so the lowest pad is ``clearance`` above the ground."""
+        body.set_state(q, qd)
+        q = q.copy()
+        q[1] += clearance - body.pad_clearance(terrain.height)
+        return q, qd
+
+
+class Drop(Task):
+    """Released in the air; lands and must hold a balanced posture (6.1)."""
+
+    name = "drop"
+    scenarios = ("random", "thesis", "still")
+
+    def __init__(self, scenario: str = "random", drop_height=(0.05, 0.5), vx_range=(-1.0, 1.0),
+                 vz_range=(-1.0, 2.0), reset_noise_scale: float = 0.1):
+        super().__init__(scenario, reset_noise_scale)
+        self.drop_height = _range("drop_height", drop_height, 0.0, 3.0)
+        self.vx_range = _range("vx_range", vx_range, -3.0, 3.0)
+        self.vz_range = _range("vz_range", vz_range, -5.0, 6.0)
+
+    def initial_state(self, body, terrain, rng):
+        thesis = THESIS_DROPS[body.params.key]
+        if self.scenario == "random":
+            angles = {k: v + rng.uniform(-1, 1) * self.reset_noise_scale for k, v in thesis.angles.items()}
+            q = body.joint_vector(0.0, 3.0, angles)
+            qd = np.zeros_like(q)
+            qd[0], qd[1] = rng.uniform(*self.vx_range), rng.uniform(*self.vz_range)
+            return self._place(body, terrain, q, qd, rng.uniform(*self.drop_height))
+        raise_by = STILL_DROP_RAISE if self.scenario == "still" else 0.0
+        q = body.joint_vector(thesis.x, thesis.z + raise_by + terrain.height(thesis.x), thesis.angles)
+        qd = np.zeros_like(q)
+        if self.scenario == "thesis":
+            qd[0], qd[1] = thesis.xd, thesis.zd
+        return q, qd
+
+
+class Incline(Drop):
+    """A drop onto a slope (6.1: "dropping onto an inclined surface")."""
+
+    name = "incline"
+    default_slope_deg = 5.0
+
+
+class Balance(Task):
+    """Standing on the foot near equilibrium, perturbed and pushed (6.2)."""
+
+    name = "balance"
+    scenarios = ("random", "still")
+
+    def __init__(self, scenario: str = "random", push_impulse=(0.5, 1.5), push_time=(1.0, 2.0),
+                 reset_noise_scale: float = 0.03):
+        super().__init__(scenario, reset_noise_scale)
+        self.push_impulse = _range("push_impulse", push_impulse, 0.0, 20.0)
+        self.push_time = _range("push_time", push_time, 0.0, self.duration)
+
+    def initial_state(self, body, terrain, rng):
+        q = body.joint_vector(0.0, 3.0, {})
+        qd = np.zeros_like(q)
+        if self.scenario == "random":
+            revolute = np.flatnonzero(body.revolute_mask)
+            q[revolute] += rng.uniform(-1, 1, len(revolute)) * self.reset_noise_scale
+            qd[revolute] += rng.uniform(-1, 1, len(revolute)) * self.reset_noise_scale
+            impulse = rng.uniform(*self.push_impulse) * rng.choice((-1.0, 1.0))
+            start = rng.uniform(*self.push_time)
+            self.push_force, self.push_window = impulse / PUSH_DURATION, (start, start + PUSH_DURATION)
+        else:
+            self.push_force, self.push_window = 0.0, (math.inf, math.inf)
+        return self._place(body, terrain, q, qd, 0.0)
+
+
+TASKS: dict[str, type[Task]] = {t.name: t for t in (Drop, Balance, Incline)}

@@ -1,0 +1,88 @@
+"""Seeded ground: flat or an incline, with its friction.
+
+One box whose top face passes through the origin is built once per client;
+each reset draws the slope and friction (a number, or a ``(low, high)`` range
+sampled from the environment's ``np_random``) and re-orients the box, so the
+terrain is as reproducible as everything else.  ``height(x)`` and
+``normal(x)`` answer "what is under x" for tasks and controllers.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+MAX_SLOPE_DEG = 45.0
+MU_RANGE = (0.0, 5.0)
+HALF_LENGTH, HALF_WIDTH, HALF_DEPTH = 60.0, 4.0, 0.5
+
+
+def _range(name: str, value, low: float, high: float) -> tuple[float, float]:
+    """Validate a number or (low, high) pair inside [low, high]."""
+    pair = tuple(value) if isinstance(value, (tuple, list)) else (value, value)
+    if len(pair) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair):
+        raise TypeError(f"{name} must be a number or a (low, high) pair, got {value!r}")
+    if not all(math.isfinite(v) and low <= v <= high for v in pair) or pair[0] > pair[1]:
+        raise ValueError(f"{name} must lie in [{low}, {high}] (a range as low <= high), got {value!r}")
+    return float(pair[0]), float(pair[1])
+
+
+class Terrain:
+    """Flat ground (``slope_deg=0``) or an incline rising along +x.
+
+    Args:
+        slope_deg: slope in degrees, positive uphill along +x, within +-45;
+            a ``(low, high)`` pair is sampled at every reset.
+        mu: Coulomb friction coefficient of the ground-pad contact, in
+            [0, 5] (the thesis swept 0.1 to 1.0, 6.2.5); a pair is sampled.
+    """
+
+    def __init__(self, slope_deg=0.0, mu=1.0):
+        self.slope_range = _range("slope_deg", slope_deg, -MAX_SLOPE_DEG, MAX_SLOPE_DEG)
+        self.mu_range = _range("mu", mu, *MU_RANGE)
+        self.slope = math.radians(self.slope_range[0])
+        self.mu = self.mu_range[0]
+        self.id = None
+        self._client = None
+
+    def build(self, client) -> int:
+        """Create the ground body in ``client`` (once) and return its id."""
+        half = [HALF_LENGTH, HALF_WIDTH, HALF_DEPTH]
+        shape = client.createCollisionShape(client.GEOM_BOX, halfExtents=half)
+        visual = client.createVisualShape(client.GEOM_BOX, halfExtents=half, rgbaColor=[0.55, 0.62, 0.5, 1])
+        self.id = client.createMultiBody(0, shape, visual)
+        self._client = client
+        self._place()
+        return self.id
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Draw slope and friction for a new episode and apply them."""
+        self.slope = math.radians(self._draw(self.slope_range, rng))
+        self.mu = self._draw(self.mu_range, rng)
+        self._place()
+
+    @staticmethod
+    def _draw(bounds: tuple[float, float], rng: np.random.Generator) -> float:
+        low, high = bounds
+        return low if low == high else float(rng.uniform(low, high))
+
+    def _place(self) -> None:
+        client = self._client
+        nx, nz = self.normal(0.0)
+        orientation = client.getQuaternionFromEuler([0.0, -self.slope, 0.0])
+        client.resetBasePositionAndOrientation(self.id, [-HALF_DEPTH * nx, 0.0, -HALF_DEPTH * nz], orientation)
+        client.changeDynamics(self.id, -1, lateralFriction=self.mu, restitution=0.0,
+                              rollingFriction=0.0, spinningFriction=0.0)
+
+    @property
+    def slope_deg(self) -> float:
+        return math.degrees(self.slope)
+
+    def height(self, x: float) -> float:
+        """Ground height (m) under horizontal position ``x``."""
+        return math.tan(self.slope) * x
+
+    def normal(self, x: float) -> tuple[float, float]:
+        """Unit ground normal (nx, nz) under ``x``."""
+        return -math.sin(self.slope), math.cos(self.slope)

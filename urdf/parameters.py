@@ -1,0 +1,211 @@
+"""The one parameter table every body of the suite is generated from.
+
+Thesis values (masses and lengths) come from Troy (1995): Table 6.1 (m2d-2link),
+Table 6.3 (m2d-3link) and Table 6.5 (m2d-4link).  Everything the thesis does
+not give is chosen here, stated once and used everywhere (URDF, linearised
+models, controllers):
+
+* links are uniform rods: centre of mass at mid-length, inertia m l^2 / 12 about
+  the pitch axis (this is what reproduces the printed LQR gains of 6.1.1/6.1.2);
+* viscous joint damping ``damping`` [N m s/rad] at every actuated revolute joint
+  (eq 4.31's rho); 0.1 at the hip and knee of the 3- and 4-link monopeds is the
+  value with which the printed gains of 6.1.2 are reproduced, the 2-link gains
+  of 6.1.1 are reproduced with none;
+* torque limits ``torque_limit`` [N m] (the thesis applied none);
+* no joint limits (6.1.2: "the knee joint is allowed to bend backwards");
+* spherical foot pads of radius ``PAD_RADIUS`` whose lowest point lies at the
+  distal end of the link, so the hip-to-ground distance equals the thesis leg
+  length;
+* the 2-link leg extension (4.2.2's kinematic extension) is a prismatic joint
+  of travel ``EXTENSION_RANGE`` carrying a 1 g foot, servoed in position.
+
+Angles follow the thesis (3.1): absolute link angles counter-clockwise from +x
+in the sagittal plane, so an upright body is pi/2 and a hanging leg -pi/2.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+GRAVITY = 9.81  # m/s^2; with uniform rods this reproduces the gains of 6.1.1
+PAD_RADIUS = 0.02  # m
+EXTENSION_RANGE = (-0.2, 0.2)  # m, 2-link leg extension travel (action 0 = none)
+EXTENSION_FORCE = 2000.0  # N, force limit of the extension servo
+EXTENSION_MASS = 1e-3  # kg, the "massless" extension's foot
+ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
+
+UP = math.pi / 2
+DOWN = -math.pi / 2
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One rigid link of a planar body.
+
+    ``angle`` is the link's absolute angle (thesis convention) when every joint
+    is at zero; the link extends ``length`` from its joint along that angle.
+    The link spans ``[start, start + length]`` along that axis (a foot starts
+    behind its ankle).  ``attach`` is where its joint sits on the parent, as a
+    distance along the parent's axis; ``None`` means the parent's distal end.
+    """
+
+    name: str
+    mass: float
+    length: float
+    angle: float
+    parent: str | None = None
+    joint: str | None = None
+    attach: float | None = 0.0
+    start: float = 0.0
+    torque_limit: float = 0.0
+    damping: float = 0.0
+    kind: str = "revolute"  # or "prismatic" (kinematic leg extension)
+
+    @property
+    def inertia(self) -> float:
+        """Uniform-rod moment of inertia about the centre of mass, kg m^2."""
+        return self.mass * self.length**2 / 12.0
+
+    @property
+    def com(self) -> float:
+        """Distance of the centre of mass from the joint along the axis, m."""
+        return self.start + self.length / 2.0
+
+    @property
+    def end(self) -> float:
+        """Distance of the distal end from the joint along the axis, m."""
+        return self.start + self.length
+
+    @property
+    def axis(self) -> tuple[float, float]:
+        """Unit direction (x, z) of the link at zero joint angles."""
+        return math.cos(self.angle), math.sin(self.angle)
+
+
+@dataclass(frozen=True)
+class Pad:
+    """A spherical ground-contact pad fixed to ``parent``.
+
+    Its centre lies ``along`` the parent's axis (``None``: one radius short of
+    the parent's distal end, so the pad's surface ends where the link does) and
+    ``below`` it, on the side that faces the ground at zero joint angles.
+    """
+
+    name: str
+    parent: str
+    along: float | None = None
+    below: float = 0.0
+    radius: float = PAD_RADIUS
+
+
+@dataclass(frozen=True)
+class BodyParameters:
+    """A body: its segments (root first), pads and what the thesis calls it."""
+
+    key: str
+    thesis: str
+    segments: tuple[Segment, ...]
+    pads: tuple[Pad, ...]
+    pinned_at: str  # where the linearised balance model is pinned (5.8)
+    description: str = ""
+
+    def segment(self, name: str) -> Segment:
+        for s in self.segments:
+            if s.name == name:
+                return s
+        raise KeyError(f"{self.key} has no segment {name!r}")
+
+    @property
+    def total_mass(self) -> float:
+        return sum(s.mass for s in self.segments)
+
+    @property
+    def actuated(self) -> tuple[Segment, ...]:
+        """Segments whose joint is driven by the action, in action order."""
+        return tuple(s for s in self.segments if s.joint is not None)
+
+    def attach_point(self, segment: Segment) -> float:
+        """Distance along the parent's axis at which ``segment``'s joint sits."""
+        if segment.attach is not None:
+            return segment.attach
+        return self.segment(segment.parent).end
+
+    def pad_center(self, pad: Pad) -> tuple[float, float]:
+        """(along, below) of the pad centre in its parent's axis frame."""
+        along = self.segment(pad.parent).end - pad.radius if pad.along is None else pad.along
+        return along, pad.below
+
+    def with_changes(self, masses: dict | None = None, lengths: dict | None = None) -> "BodyParameters":
+        """A copy with some link masses / lengths replaced, each validated."""
+        names = [s.name for s in self.segments if s.mass > EXTENSION_MASS]
+        new = {s.name: s for s in self.segments}
+        for label, table, attribute in (("link_masses", masses or {}, "mass"), ("link_lengths", lengths or {}, "length")):
+            for name, value in table.items():
+                if name not in names:
+                    raise ValueError(f"{label}: {self.key} has no link {name!r}; its links are {names}")
+                if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0.0 < value <= 100.0):
+                    raise ValueError(f"{label}[{name!r}] must be a number in (0, 100], got {value!r}")
+                new[name] = replace(new[name], **{attribute: float(value)})
+        return replace(self, segments=tuple(new[s.name] for s in self.segments))
+
+
+def _torso(mass: float, length: float) -> Segment:
+    return Segment("torso", mass, length, UP)
+
+
+M2D_2LINK = BodyParameters(
+    key="m2d-2link",
+    thesis="4.2.1, 6.1.1, Table 6.1",
+    description="planar monoped: body + leg with kinematic extension, 4 DOF",
+    segments=(
+        _torso(2.0, 2.0),
+        Segment("leg", 1.0, 1.0, DOWN, "torso", "hip", 0.0, torque_limit=250.0),
+        Segment("extension", EXTENSION_MASS, 0.0, DOWN, "leg", "leg_extension", None, kind="prismatic"),
+    ),
+    pads=(Pad("foot_pad", "extension"),),
+    pinned_at="foot_pad",
+)
+
+M2D_3LINK = BodyParameters(
+    key="m2d-3link",
+    thesis="4.2.1, 6.1.2, Table 6.3",
+    description="planar monoped: body, thigh, shank, 5 DOF",
+    segments=(
+        _torso(2.0, 2.0),
+        Segment("thigh", 0.5, 0.5, DOWN, "torso", "hip", 0.0, torque_limit=250.0, damping=0.1),
+        Segment("shank", 0.5, 0.5, DOWN, "thigh", "knee", None, torque_limit=250.0, damping=0.1),
+    ),
+    pads=(Pad("foot_pad", "shank"),),
+    pinned_at="foot_pad",
+)
+
+FOOT_HEEL = 0.1  # m, ankle-to-heel distance along the 0.3 m foot (chosen)
+FOOT_DROP = 0.04  # m, how far the sole lies below the ankle (chosen)
+
+M2D_4LINK = BodyParameters(
+    key="m2d-4link",
+    thesis="4.2.1, 6.1.3, Table 6.5",
+    description="planar monoped: body, thigh, shank, foot with heel and toe pads, 6 DOF",
+    segments=(
+        _torso(2.0, 2.0),
+        Segment("thigh", 0.5, 0.5, DOWN, "torso", "hip", 0.0, torque_limit=250.0, damping=0.1),
+        Segment("shank", 0.5, 0.5, DOWN, "thigh", "knee", None, torque_limit=250.0, damping=0.1),
+        Segment("foot", 0.2, 0.3, 0.0, "shank", "ankle", None, start=-FOOT_HEEL, torque_limit=60.0, damping=0.1),
+    ),
+    pads=(
+        Pad("heel_pad", "foot", -FOOT_HEEL, FOOT_DROP - PAD_RADIUS),
+        Pad("toe_pad", "foot", 0.3 - FOOT_HEEL, FOOT_DROP - PAD_RADIUS),
+    ),
+    pinned_at="ankle",
+)
+
+BODIES: dict[str, BodyParameters] = {b.key: b for b in (M2D_2LINK, M2D_3LINK, M2D_4LINK)}
+
+
+def body_parameters(key: str) -> BodyParameters:
+    """The parameter set of body ``key`` (e.g. ``"m2d-2link"``)."""
+    try:
+        return BODIES[key]
+    except KeyError:
+        raise ValueError(f"body must be one of {sorted(BODIES)}, got {key!r}") from None
