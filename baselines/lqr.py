@@ -47,14 +47,23 @@ class BalanceGains:
         }
 
 
-def balance_gains(params: BodyParameters) -> BalanceGains:
-    """LQR gains of ``params`` about its pinned upright equilibrium (5.8)."""
-    return _cached_gains(params)
-
-
 @lru_cache(maxsize=32)
-def _cached_gains(params: BodyParameters) -> BalanceGains:
+def balance_gains(params: BodyParameters, dt: float | None = None) -> BalanceGains:
+    """LQR gains of ``params`` about its pinned upright equilibrium (5.8).
+
+    With ``dt=None`` the thesis' continuous design (5.5, 5.6), whose gains
+    are the ones printed in 6.1; with a control period ``dt`` the same
+    weights on the zero-order-hold model (``control.dlqr``), which is what a
+    controller sampled every ``dt`` seconds must use: the continuous 3-link
+    design has a closed-loop pole near -360 rad/s that a 60 Hz loop cannot
+    follow.  Poles are then reported as continuous equivalents, ln(z) / dt.
+    """
     model = pinned_model(params)
     Q, R = THESIS_WEIGHTS[params.key]
-    K, _, poles = control.lqr(model.A, model.B, Q, R)
+    if dt is None:
+        K, _, poles = control.lqr(model.A, model.B, Q, R)
+    else:
+        discrete = control.c2d(control.ss(model.A, model.B, np.eye(len(model.A)), 0), dt)
+        K, _, z = control.dlqr(discrete.A, discrete.B, Q, R)
+        poles = np.log(np.asarray(z, dtype=complex)) / dt
     return BalanceGains(np.asarray(K), Q, R, model, np.asarray(poles))

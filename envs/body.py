@@ -16,7 +16,7 @@ import pybullet as p
 from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import BodyParameters
 
-ROOT_JOINTS = ("root_x", "root_z", "root_pitch")
+CONTACT_DISTANCE = 1e-3  # m: a pad this close to the ground counts as touching
 
 
 @dataclass(frozen=True)
@@ -124,13 +124,16 @@ class Body:
         pads = np.array([links[k][0] for k in range(n, len(links))])
 
         forces = np.zeros((len(self.pad_links), 2))
+        contact = np.zeros(len(self.pad_links), dtype=bool)
         touching = []
         for point in client.getContactPoints(bodyA=self.id, bodyB=ground_id):
+            if point[8] > CONTACT_DISTANCE:
+                continue
             row = self._pad_row.get(point[3])
             if row is None:
-                if point[8] <= 0.0:
-                    touching.append(self.link_name[point[3]] if point[3] >= 0 else "world")
+                touching.append(self.link_name[point[3]] if point[3] >= 0 else "world")
                 continue
+            contact[row] = True
             normal, f_n = point[7], point[9]
             f1, d1, f2, d2 = point[10], point[11], point[12], point[13]
             forces[row, 0] += f_n * normal[0] + f1 * d1[0] + f2 * d2[0]
@@ -141,6 +144,6 @@ class Body:
             link_rates=self._angle_map @ qd,
             com=com[[0, 2]], com_velocity=com_velocity[[0, 2]],
             pad_positions=pads[:, [0, 2]], pad_forces=forces,
-            pad_contact=forces[:, 1] > 1e-6,
+            pad_contact=contact,
             touching_links=tuple(touching),
         )

@@ -144,6 +144,7 @@ class BipedEnv(gym.Env):
         self.terrain.reset(self.np_random)
         q, qd = self.task.initial_state(self.body, self.terrain, self.np_random)
         self.body.set_state(q, qd)
+        self._client.performCollisionDetection()
         self.time = 0.0
         self._torques[:] = 0.0
         self._reading = self.body.read(self.ground)
@@ -157,7 +158,8 @@ class BipedEnv(gym.Env):
         if body.servo_joints:
             targets = np.where(action[n_torque:] < 0, -EXTENSION_RANGE[0], EXTENSION_RANGE[1]) * action[n_torque:]
             client.setJointMotorControlArray(body.id, body.servo_joints, p.POSITION_CONTROL, targetPositions=targets,
-                                             forces=[EXTENSION_FORCE] * len(targets))
+                                             forces=[EXTENSION_FORCE] * len(targets),
+                                             positionGains=[1.0] * len(targets), velocityGains=[1.0] * len(targets))
         torques = self._torques.tolist()
         torso = body.link_index[self.params.segments[0].name]
         for k in range(self.frame_skip):

@@ -118,7 +118,7 @@ class Balance(Task):
     name = "balance"
     scenarios = ("random", "still")
 
-    def __init__(self, scenario: str = "random", push_impulse=(0.5, 1.5), push_time=(1.0, 2.0),
+    def __init__(self, scenario: str = "random", push_impulse=(0.1, 0.4), push_time=(1.0, 2.0),
                  reset_noise_scale: float = 0.03):
         super().__init__(scenario, reset_noise_scale)
         self.push_impulse = _range("push_impulse", push_impulse, 0.0, 20.0)

@@ -80,8 +80,8 @@
   <link name="extension">
     <inertial>
       <origin xyz="0 0 0"/>
-      <mass value="0.001"/>
-      <inertia ixx="4.5e-07" ixy="0" ixz="0" iyy="4.5e-07" iyz="0" izz="4.5e-07"/>
+      <mass value="0.05"/>
+      <inertia ixx="2.25e-05" ixy="0" ixz="0" iyy="2.25e-05" iyz="0" izz="2.25e-05"/>
     </inertial>
   </link>
   <joint name="leg_extension" type="prismatic">

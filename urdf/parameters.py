@@ -17,7 +17,9 @@ models, controllers):
   distal end of the link, so the hip-to-ground distance equals the thesis leg
   length;
 * the 2-link leg extension (4.2.2's kinematic extension) is a prismatic joint
-  of travel ``EXTENSION_RANGE`` carrying a 1 g foot, servoed in position.
+  of travel ``EXTENSION_RANGE`` carrying a 50 g foot (the thesis' is massless;
+  a lighter one makes the PyBullet position servo too soft to carry the body),
+  servoed in position.
 
 Angles follow the thesis (3.1): absolute link angles counter-clockwise from +x
 in the sagittal plane, so an upright body is pi/2 and a hanging leg -pi/2.
@@ -32,7 +34,7 @@ GRAVITY = 9.81  # m/s^2; with uniform rods this reproduces the gains of 6.1.1
 PAD_RADIUS = 0.02  # m
 EXTENSION_RANGE = (-0.2, 0.2)  # m, 2-link leg extension travel (action 0 = none)
 EXTENSION_FORCE = 2000.0  # N, force limit of the extension servo
-EXTENSION_MASS = 1e-3  # kg, the "massless" extension's foot
+EXTENSION_MASS = 0.05  # kg, the extension's foot: sits at the pinned point, so it leaves the balance model unchanged
 ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
 
 UP = math.pi / 2
