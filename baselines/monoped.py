@@ -18,14 +18,24 @@ from bipeds.baselines.landing import touchdown_angle
 from bipeds.baselines.linearize import pin_point
 from bipeds.baselines.lqr import balance_gains
 from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.urdf.parameters import BodyParameters
+from bipeds.envs.scenarios import THESIS_DROPS
+from bipeds.urdf.parameters import GRAVITY, BodyParameters
 
 FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos
 FLIGHT_DAMPING = 0.8  # damping ratio of the flight-phase PD servos
+MISS_WEIGHT = 10.0
+KNEE_WEIGHT = 0.5
+HIP_REACH = 1.2  # rad, the largest hip angle the landing servo asks for
+AIRBORNE_TIME = 0.15  # s without pad contact before a landed body counts as airborne again
 
 
 class MonopedReference:
-    """``predict(obs) -> (action, state)`` in the shape of a stable-baselines3 policy."""
+    """``predict(obs) -> (action, state)`` in the shape of a stable-baselines3 policy.
+
+    ``state`` is the number of control steps since a pad last touched the
+    ground, one per environment; contact bounces shorter than
+    ``AIRBORNE_TIME`` after a touchdown keep the balance controller in charge.
+    """
 
     def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float):
         self.params = params
@@ -40,11 +50,13 @@ class MonopedReference:
         self._input_rows = [self.torque_joint_names.index(j) for j in model.inputs]
         self._equilibrium = np.array([v for link in model.links for v in (model.equilibrium[link], 0.0)])
         self.pin_link, self.pin_along = pin_point(params)
-        self.hip_link = next(s.name for s in params.segments if s.joint == "hip")
-        self.leg_links = tuple(s.name for s in params.segments
-                               if s.parent is not None and s.length > 0.0 and s.angle != 0.0)
         self.foot_links = tuple(s.name for s in params.segments if s.parent is not None and s.angle == 0.0)
+        self._joint_child = {s.joint: s.name for s in params.segments if s.joint}
+        self._straight_joints = [self.joint_names.index(s.joint) for s in params.segments
+                                 if s.kind == "revolute" and s.joint not in (None, "hip") and s.name not in self.foot_links]
         self._servo_gains = {j: self._pd_gains(j) for j in self.torque_joint_names}
+        self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
+        self._state = None
 
     @classmethod
     def for_env(cls, env) -> "MonopedReference":
@@ -53,18 +65,31 @@ class MonopedReference:
         return cls(env.params, env.observation_names, env.torque_joint_names, env.body.torque_limits, env.dt)
 
     def reset(self) -> None:
-        """No memory between steps: nothing to reset."""
+        """Forget the contact history kept when ``predict`` is called without ``state``."""
+        self._state = None
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
-        if observation.ndim == 2:
-            return np.stack([self._act(o) for o in observation]).astype(np.float32), state
-        return self._act(observation).astype(np.float32), state
+        batch = observation.reshape(-1, observation.shape[-1])
+        keep = state is None
+        state = self._state if keep else state
+        if state is None or len(state) != len(batch):
+            state = np.full(len(batch), np.iinfo(np.int64).max // 2)
+        state = np.array(state, dtype=np.int64)
+        if episode_start is not None:
+            state[np.asarray(episode_start, dtype=bool).reshape(-1)] = np.iinfo(np.int64).max // 2
+        actions = np.empty((len(batch), self.n_actions), np.float32)
+        for k, obs in enumerate(batch):
+            state[k] = 0 if (obs[2 * self.n:] > 0.5).any() else state[k] + 1
+            actions[k] = self._act(obs, landed=state[k] < self._airborne_steps)
+        if keep:
+            self._state = state
+        return (actions if observation.ndim == 2 else actions[0]), (None if keep else state)
 
     # -- control laws ------------------------------------------------------------
-    def _act(self, obs: np.ndarray) -> np.ndarray:
-        q, qd, contact = obs[: self.n], obs[self.n: 2 * self.n], obs[2 * self.n:] > 0.5
-        torques = self._balance(q, qd) if contact.any() else self._land(q, qd)
+    def _act(self, obs: np.ndarray, landed: bool) -> np.ndarray:
+        q, qd = obs[: self.n], obs[self.n: 2 * self.n]
+        torques = self._balance(q, qd) if landed else self._land(q, qd)
         action = np.zeros(self.n_actions)
         action[: len(torques)] = np.clip(torques / self.torque_limits, -1.0, 1.0)
         return action
@@ -81,66 +106,77 @@ class MonopedReference:
         return torques
 
     def _land(self, q, qd) -> np.ndarray:
+        """Flight: servo the joints to the touchdown pose of 5.6.2."""
+        targets = self.touchdown_pose(q, qd)
         frames = self.kin.frames(q, qd)
-        cg, cg_velocity = self.kin.center_of_mass(q, qd)
-        foot = self.kin.point(frames, self.pin_link, self.pin_along)
-        l_cg = math.hypot(cg[0] - foot[0], cg[1] - foot[1])
-        height = max(cg[1], 1e-3)  # the policy assumes level ground at z = 0
-        theta = touchdown_angle(height, cg_velocity[0], cg_velocity[1], l_cg)
-        target = self._leg_angle_for(q, l_cg * math.sin(theta), frames)
-        goals = {"hip": (target, frames[self.hip_link][2], frames[self.hip_link][5])}
-        for seg in self.params.segments:
-            if seg.joint in ("hip", None) or seg.kind != "revolute":
-                continue
-            if seg.name in self.foot_links:  # keep the foot level
-                goals[seg.joint] = (0.0, frames[seg.name][2], frames[seg.name][5])
-            else:  # keep the knee straight
-                goals[seg.joint] = (0.0, frames[seg.name][2] - frames[seg.parent][2],
-                                    frames[seg.name][5] - frames[seg.parent][5])
         torques = np.zeros(len(self.torque_joint_names))
         for k, joint in enumerate(self.torque_joint_names):
-            goal, angle, rate = goals[joint]
+            child = self._joint_child[joint]
+            if child in self.foot_links:  # keep the foot level: servo its absolute angle
+                angle, rate, goal = frames[child][2], frames[child][5], 0.0
+            else:
+                column = self.joint_names.index(joint)
+                angle, rate, goal = q[column], qd[column], targets[column]
             kp, kd = self._servo_gains[joint]
             torques[k] = kp * (goal - angle) - kd * rate
         return torques
 
-    def _leg_angle_for(self, q, offset: float, frames) -> float:
-        """Straight-leg angle that puts the foot ``offset`` ahead of the CG (Newton)."""
-        torso = self.params.segments[0].name
-        angle = frames[self.hip_link][2]
-        extension = {self.joint_names.index(s.joint): q[self.joint_names.index(s.joint)]
-                     for s in self.params.segments if s.kind == "prismatic"}
+    def touchdown_pose(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Joint vector to land in: straight knee, hip chosen so the foot meets
+        the ground ``l_cg sin(theta)`` ahead of the CG (eqs 5.7-5.19).
 
-        def error(leg_angle):
-            angles = {torso: frames[torso][2], **{link: leg_angle for link in self.leg_links},
-                      **{link: 0.0 for link in self.foot_links}}
-            pose = self.kin.joint_vector(q[0], q[1], angles)
-            for k, value in extension.items():
-                pose[k] = value
-            cg, _ = self.kin.center_of_mass(pose, np.zeros_like(pose))
-            foot = self.kin.point(self.kin.frames(pose), self.pin_link, self.pin_along)
-            return foot[0] - cg[0] - offset
+        The body link cannot be held in flight: it turns so as to keep the
+        angular momentum about the CG, so its pitch at touchdown is predicted
+        from the momentum row (first order in the joint motion, plus the drift
+        of the present momentum until touchdown).
+        """
+        frames = self.kin.frames(q, qd)
+        cg, cg_velocity = self.kin.center_of_mass(q, qd)
+        foot = self.kin.point(frames, self.pin_link, self.pin_along)
+        l_cg = math.hypot(cg[0] - foot[0], cg[1] - foot[1])
+        theta = touchdown_angle(max(cg[1], 1e-3), cg_velocity[0], cg_velocity[1], l_cg)  # level ground at z = 0
+        offset = l_cg * math.sin(theta)
+        fall = max(foot[1], 0.0)
+        t_touchdown = (cg_velocity[1] + math.sqrt(cg_velocity[1] ** 2 + 2 * GRAVITY * fall)) / GRAVITY
+        momentum = self.kin.angular_momentum_row(q)
+        pitch, hip = self.joint_names.index("root_pitch"), self.joint_names.index("hip")
+        drift = momentum @ qd / momentum[pitch] * t_touchdown
 
-        for _ in range(4):
-            e = error(angle)
-            slope = (error(angle + 1e-4) - e) / 1e-4
-            if abs(slope) < 1e-9:
+        knees = self._straight_joints
+
+        def pose(angles: np.ndarray) -> np.ndarray:
+            target = q.copy()
+            target[hip] = angles[0]
+            target[knees] = angles[1:]
+            moved = target - q
+            moved[[0, 1, pitch]] = 0.0
+            target[pitch] = q[pitch] - (momentum @ moved) / momentum[pitch] + drift
+            return target
+
+        def residual(angles: np.ndarray) -> np.ndarray:
+            target = pose(angles)
+            cg_td, _ = self.kin.center_of_mass(target, np.zeros_like(target))
+            miss = self.kin.point(self.kin.frames(target), self.pin_link, self.pin_along)[0] - cg_td[0] - offset
+            return np.concatenate([[MISS_WEIGHT * miss, target[pitch]], KNEE_WEIGHT * angles[1:]])
+
+        angles = np.concatenate([[q[hip]], np.zeros(len(knees))])
+        for _ in range(6):
+            r = residual(angles)
+            J = np.array([(residual(angles + 1e-4 * e) - r) / 1e-4 for e in np.eye(len(angles))]).T
+            step = np.linalg.lstsq(J, r, rcond=None)[0]
+            angles = np.clip(angles - step, -HIP_REACH, HIP_REACH)
+            if np.abs(step).max() < 1e-6:
                 break
-            angle -= e / slope
-        return angle
+        return pose(angles)
 
     def _pd_gains(self, joint: str) -> tuple[float, float]:
-        """PD gains from the inertia the joint drives (straight upright pose)."""
-        child = next(s for s in self.params.segments if s.joint == joint)
-        pose = self.kin.joint_vector(0.0, 0.0, {})
-        frames = self.kin.frames(pose)
-        jx, jz = frames[child.name][0], frames[child.name][1]
-        subtree, inertia = {child.name}, 0.0
-        for seg in self.params.segments:
-            if seg.parent in subtree:
-                subtree.add(seg.name)
-        for seg in self.params.segments:
-            if seg.name in subtree:
-                x, z, _, _ = self.kin.point(frames, seg.name, seg.com)
-                inertia += seg.inertia + seg.mass * ((x - jx) ** 2 + (z - jz) ** 2)
+        """PD gains from the inertia the joint drives in flight, 1 / (M^-1)_jj.
+
+        M is the free body's mass matrix in the thesis' drop pose (Tables 6.2,
+        6.4, 6.6 angles); the servos then have natural frequency
+        ``FLIGHT_FREQUENCY`` and damping ratio ``FLIGHT_DAMPING``.
+        """
+        pose = self.kin.joint_vector(0.0, 0.0, THESIS_DROPS[self.params.key].angles)
+        k = self.joint_names.index(joint)
+        inertia = 1.0 / np.linalg.inv(self.kin.mass_matrix(pose))[k, k]
         return inertia * FLIGHT_FREQUENCY**2, 2.0 * FLIGHT_DAMPING * FLIGHT_FREQUENCY * inertia

@@ -134,10 +134,11 @@ class Body:
                 touching.append(self.link_name[point[3]] if point[3] >= 0 else "world")
                 continue
             contact[row] = True
+            # PyBullet reports friction as the force on B along its directions
             normal, f_n = point[7], point[9]
             f1, d1, f2, d2 = point[10], point[11], point[12], point[13]
-            forces[row, 0] += f_n * normal[0] + f1 * d1[0] + f2 * d2[0]
-            forces[row, 1] += f_n * normal[2] + f1 * d1[2] + f2 * d2[2]
+            forces[row, 0] += f_n * normal[0] - f1 * d1[0] - f2 * d2[0]
+            forces[row, 1] += f_n * normal[2] - f1 * d1[2] - f2 * d2[2]
         return Reading(
             q=q, qd=qd,
             link_angles=self._angle_offset + self._angle_map @ q,

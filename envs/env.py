@@ -17,7 +17,8 @@ from bipeds.envs.body import Body
 from bipeds.envs.tasks import REWARD_WEIGHTS, TASKS, reward_terms
 from bipeds.envs.terrain import Terrain, _range
 from bipeds.urdf.generate import body_urdf, urdf_path
-from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, body_parameters
+from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
+                                     body_parameters)
 
 MAX_RATE = 100.0  # m/s or rad/s: any joint faster than this is a physics blow-up
 
@@ -65,7 +66,7 @@ class BipedEnv(gym.Env):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
 
     def __init__(self, body: str = "m2d-2link", task: str = "drop", *, render_mode: str | None = None,
-                 mu=1.0, slope_deg=None, physics_dt: float = 1.0 / 240.0, frame_skip: int = 4,
+                 mu=1.0, slope_deg=None, physics_dt: float = 1.0 / 240.0, frame_skip: int = 2,
                  link_masses: dict | None = None, link_lengths: dict | None = None,
                  terminate_when_fallen: bool = True, reward_weights: dict | None = None,
                  width: int = 320, height: int = 240, **task_kwargs):
@@ -97,6 +98,8 @@ class BipedEnv(gym.Env):
         self.body = self._load_body(client, link_masses or link_lengths)
         for link in [-1, *self.body.link_index.values()]:
             client.changeDynamics(self.body.id, link, lateralFriction=1.0, restitution=0.0)
+        for link in self.body.pad_links:
+            client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
         self._saved = client.saveState()
 
         n_act = len(self.body.torque_joints) + len(self.body.servo_joints)

@@ -98,3 +98,38 @@ class PlanarKinematics:
             position += seg.mass * np.array([x, z])
             velocity += seg.mass * np.array([vx, vz])
         return position / self.total_mass, velocity / self.total_mass
+
+    def mass_matrix(self, q: np.ndarray, step: float = 1e-6) -> np.ndarray:
+        """Joint-space mass matrix sum(m Jc'Jc + Ic Jw'Jw) by central differences."""
+        n = len(q)
+        jacobians = []
+        for e in np.eye(n):
+            plus, minus = self.frames(q + step * e), self.frames(q - step * e)
+            column = []
+            for seg in self.params.segments:
+                xp, zp, _, _ = self.point(plus, seg.name, seg.com)
+                xm, zm, _, _ = self.point(minus, seg.name, seg.com)
+                column.append(((xp - xm) / (2 * step), (zp - zm) / (2 * step),
+                               (plus[seg.name][2] - minus[seg.name][2]) / (2 * step)))
+            jacobians.append(column)
+        M = np.zeros((n, n))
+        for k, seg in enumerate(self.params.segments):
+            J = np.array([jacobians[i][k] for i in range(n)]).T  # rows: x, z, angle
+            M += seg.mass * (J[:2].T @ J[:2]) + seg.inertia * np.outer(J[2], J[2])
+        return M
+
+    def angular_momentum_row(self, q: np.ndarray) -> np.ndarray:
+        """Row ``a`` with ``a @ qd`` the angular momentum about the centre of mass.
+
+        Counter-clockwise positive (x right, z up); it is conserved in flight.
+        """
+        n = len(q)
+        com, _ = self.center_of_mass(q, np.zeros(n))
+        row = np.zeros(n)
+        for j, unit in enumerate(np.eye(n)):
+            frames = self.frames(q, unit)
+            for seg in self.params.segments:
+                x, z, vx, vz = self.point(frames, seg.name, seg.com)
+                row[j] += seg.inertia * frames[seg.name][5] + seg.mass * ((x - com[0]) * vz - (z - com[1]) * vx)
+        return row
+

@@ -20,7 +20,7 @@ from bipeds.urdf.parameters import BODIES, EXTENSION_RANGE, ROD_RADIUS, BodyPara
 
 URDF_DIR = Path(__file__).resolve().parent
 PITCH_AXIS = "0 -1 0"
-COLLISION_MARGIN = 0.03  # m kept free at a leg's distal end so only pads touch
+COLLISION_MARGIN = 0.12  # m kept free at a leg's distal end: a compliant pad sinks this deep on a hard landing
 
 
 def _fmt(*values: float) -> str:

@@ -67,8 +67,8 @@
       <material name="leg_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.385" rpy="0 3.14159265 0"/>
-      <geometry><cylinder radius="0.015" length="0.77"/></geometry>
+      <origin xyz="0 0 -0.34" rpy="0 3.14159265 0"/>
+      <geometry><cylinder radius="0.015" length="0.68"/></geometry>
     </collision>
   </link>
   <joint name="hip" type="continuous">

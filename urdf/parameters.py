@@ -16,6 +16,10 @@ models, controllers):
 * spherical foot pads of radius ``PAD_RADIUS`` whose lowest point lies at the
   distal end of the link, so the hip-to-ground distance equals the thesis leg
   length;
+* the pads are compliant, as the thesis' spring-damper pads are (4.3):
+  PyBullet's contact with stiffness ``PAD_STIFFNESS`` and damping
+  ``PAD_DAMPING`` (rigid contact turns a landing into an instantaneous impulse
+  that jack-knifes the body before any controller can act);
 * the 2-link leg extension (4.2.2's kinematic extension) is a prismatic joint
   of travel ``EXTENSION_RANGE`` carrying a 50 g foot (the thesis' is massless;
   a lighter one makes the PyBullet position servo too soft to carry the body),
@@ -35,6 +39,8 @@ PAD_RADIUS = 0.02  # m
 EXTENSION_RANGE = (-0.2, 0.2)  # m, 2-link leg extension travel (action 0 = none)
 EXTENSION_FORCE = 2000.0  # N, force limit of the extension servo
 EXTENSION_MASS = 0.05  # kg, the extension's foot: sits at the pinned point, so it leaves the balance model unchanged
+PAD_STIFFNESS = 5000.0  # N/m, pad contact stiffness (6 mm static deflection for 3 kg)
+PAD_DAMPING = 300.0  # N s/m, pad contact damping
 ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
 
 UP = math.pi / 2

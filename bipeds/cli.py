@@ -1,0 +1,142 @@
+"""The ``bipeds`` command: list ids, print balance gains, evaluate, run, report."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+
+def _env_kwargs(pairs: list[str]) -> dict:
+    """``key=value`` pairs; values are read as YAML scalars or lists (no eval)."""
+    kwargs = {}
+    for pair in pairs or []:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise SystemExit(f"--env-kwargs: expected key=value, got {pair!r}")
+        parsed = yaml.safe_load(value)
+        kwargs[key] = tuple(parsed) if isinstance(parsed, list) else parsed
+    return kwargs
+
+
+def _list(args) -> None:
+    from bipeds.envs.registry import BODY_TASKS, env_id
+
+    for body, tasks in BODY_TASKS.items():
+        for task in tasks:
+            print(f"{env_id(body, task):32s} body={body} task={task}")
+
+
+def _gains(args) -> None:
+    from bipeds.baselines import balance_gains
+    from bipeds.urdf.parameters import body_parameters
+
+    gains = balance_gains(body_parameters(args.body), args.dt)
+    if args.json:
+        print(json.dumps({"body": args.body, "dt": args.dt, **gains.as_dict()}, indent=2))
+        return
+    kind = "continuous" if args.dt is None else f"discrete, dt = {args.dt} s"
+    print(f"{args.body}: LQR balance gains ({kind}), u = -K (x - x*)")
+    print("inputs: " + ", ".join(gains.model.inputs))
+    print("states: " + ", ".join(gains.model.states))
+    for name, row in zip(gains.model.inputs, gains.K):
+        print(f"  {name:8s} " + " ".join(f"{v:10.4f}" for v in row))
+    print("closed-loop eigenvalues: " + ", ".join(f"{z:.3f}" for z in gains.closed_loop_poles))
+
+
+def _eval(args) -> None:
+    from bipeds.train.evaluate import evaluate, save
+    from bipeds.train.policies import policy_factory
+
+    result = evaluate(args.env_id, policy_factory(args.policy), range(args.seed, args.seed + args.episodes),
+                      _env_kwargs(args.env_kwargs))
+    result["policy"] = args.policy
+    if args.json:
+        save(result, Path(args.json))
+    low, high = result["success_interval_95"]
+    print(f"{args.env_id} policy={args.policy}: success {result['success_rate']:.0%} [{low:.0%}, {high:.0%}] "
+          f"over {args.episodes} episodes, return {result['return_mean']:.1f} ± {result['return_std']:.1f}")
+
+
+def _run(args) -> None:
+    import gymnasium as gym
+
+    from bipeds.train.evaluate import run_episode
+    from bipeds.train.plots import gif, image_strip, response_plot
+    from bipeds.train.policies import policy_factory
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    env = gym.make(args.env_id, render_mode="rgb_array", **_env_kwargs(args.env_kwargs))
+    try:
+        base = env.unwrapped
+        metrics, trajectory = run_episode(env, policy_factory(args.policy)(env), args.seed, record=True,
+                                          frame_every=args.frame_every)
+        stem = args.env_id.split("/")[-1]
+        paths = [
+            response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
+                          f"{args.env_id} seed {args.seed}, policy {args.policy}", out / f"{stem}-response.png"),
+            image_strip(trajectory.frames, out / f"{stem}-strip.png"),
+            gif(trajectory.frames, out / f"{stem}.gif", fps=1.0 / (base.dt * args.frame_every)),
+        ]
+    finally:
+        env.close()
+    print(f"success={metrics.is_success} return={metrics.reward:.1f} length={metrics.length}"
+          + (f" ({metrics.termination_reason})" if metrics.termination_reason else ""))
+    for path in paths:
+        print(path)
+
+
+def _report(args) -> None:
+    from bipeds.train.report import write_reference_report
+
+    print(write_reference_report(Path(args.out), episodes=args.episodes, seed=args.seed, media=not args.no_media))
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="bipeds", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("list", help="list the registered environment ids").set_defaults(func=_list)
+
+    gains = sub.add_parser("gains", help="print a body's computed LQR balance gains")
+    gains.add_argument("body", help="body key, e.g. m2d-2link")
+    gains.add_argument("--json", action="store_true", help="print K, states, inputs, Q, R and eigenvalues as JSON")
+    gains.add_argument("--dt", type=float, default=None, help="control period for the discrete design (s)")
+    gains.set_defaults(func=_gains)
+
+    for name, func, text in (("eval", _eval, "evaluate a policy over seeded episodes"),
+                             ("run", _run, "run one episode and write plots, an image strip and a GIF")):
+        cmd = sub.add_parser(name, help=text)
+        cmd.add_argument("env_id", help="a registered id, e.g. bipeds/M2D2Link-Drop-v0")
+        cmd.add_argument("--policy", default="reference", help="'reference' or the path of a saved agent (.zip)")
+        cmd.add_argument("--seed", type=int, default=0)
+        cmd.add_argument("--env-kwargs", nargs="*", default=[], metavar="KEY=VALUE",
+                         help="environment keywords, values in YAML (e.g. mu=0.5 scenario=thesis)")
+        cmd.set_defaults(func=func)
+        if name == "eval":
+            cmd.add_argument("--episodes", type=int, default=10)
+            cmd.add_argument("--json", help="write the results as JSON (and CSV beside it)")
+        else:
+            cmd.add_argument("--out", default="runs/media", help="output folder")
+            cmd.add_argument("--frame-every", type=int, default=6, help="control steps between frames")
+
+    report = sub.add_parser("report", help="write the reference-policy evaluation report")
+    report.add_argument("--out", default="reports/reference")
+    report.add_argument("--episodes", type=int, default=10, help="seeded episodes of each id's random scenario")
+    report.add_argument("--seed", type=int, default=0, help="first seed")
+    report.add_argument("--no-media", action="store_true", help="skip plots and GIFs")
+    report.set_defaults(func=_report)
+
+    args = parser.parse_args(argv)
+    try:
+        args.func(args)
+    except (ValueError, TypeError, FileNotFoundError) as error:
+        print(f"bipeds {args.command}: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
+
+
+if __name__ == "__main__":
+    main()

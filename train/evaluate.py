@@ -1,0 +1,163 @@
+"""One evaluation harness for every policy: reference controllers and PPO agents.
+
+A policy is anything with ``predict(obs, state, episode_start, deterministic)
+-> (action, state)`` (the stable-baselines3 shape).  Each episode is seeded,
+so the same policy and seeds give the same metrics.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from tqdm import tqdm
+
+import bipeds.envs  # noqa: F401  (registers the ids)
+
+
+@dataclass
+class Trajectory:
+    """Per-step record of one episode, for plots and image sequences."""
+
+    time: list = field(default_factory=list)
+    link_angles: list = field(default_factory=list)
+    link_rates: list = field(default_factory=list)
+    torques: list = field(default_factory=list)
+    pad_forces: list = field(default_factory=list)
+    com: list = field(default_factory=list)
+    frames: list = field(default_factory=list)
+
+
+@dataclass
+class EpisodeMetrics:
+    """What one episode measured (SI units)."""
+
+    seed: int
+    is_success: bool
+    fell: bool
+    termination_reason: str | None
+    length: int
+    duration: float
+    time_to_balance: float | None  # s: from then on the body stayed balanced
+    final_posture_error: float  # rad: body link's distance from upright at the end
+    distance: float  # m the centre of mass moved along x
+    mean_speed: float  # m/s
+    energy: float  # J: sum |torque * joint rate| dt
+    cost_of_transport: float | None  # energy / (m g distance)
+    peak_torque: float  # N m
+    reward: float = 0.0  # the episode's return (``return`` in saved results)
+
+
+def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_every: int = 0):
+    """Run ``policy`` on ``env`` for one seeded episode; returns (metrics, trajectory)."""
+    base = env.unwrapped
+    torque_columns = [base.body.joint_names.index(j) for j in base.torque_joint_names]
+    n = len(base.body.joint_names)
+    obs, info = env.reset(seed=seed)
+    if hasattr(policy, "reset"):
+        policy.reset()
+    state, start = None, np.ones(1, dtype=bool)
+    trajectory = Trajectory()
+    total, energy, peak, length = 0.0, 0.0, 0.0, 0
+    balanced_since = 0.0 if info["is_success"] else None
+    x0 = float(info["com"][0])
+    terminated = truncated = False
+    while not (terminated or truncated):
+        action, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
+        start = np.zeros(1, dtype=bool)
+        obs, reward, terminated, truncated, info = env.step(action)
+        total += reward
+        length += 1
+        rates = np.asarray(obs[n:2 * n], dtype=float)[torque_columns]
+        energy += float(np.sum(np.abs(info["torques"] * rates))) * base.dt
+        peak = max(peak, float(np.max(np.abs(info["torques"]))) if len(info["torques"]) else 0.0)
+        if info["is_success"]:
+            balanced_since = info["time"] if balanced_since is None else balanced_since
+        else:
+            balanced_since = None
+        if record:
+            trajectory.time.append(info["time"])
+            trajectory.link_angles.append(np.array(info["link_angles"]))
+            trajectory.link_rates.append(np.array(info["link_rates"]))
+            trajectory.torques.append(np.array(info["torques"]))
+            trajectory.pad_forces.append(np.array(info["pad_forces"]))
+            trajectory.com.append(np.array(info["com"]))
+            if frame_every and (length - 1) % frame_every == 0:
+                trajectory.frames.append(env.render())
+    duration = length * base.dt
+    distance = float(info["com"][0]) - x0
+    weight = base.body.total_mass * 9.81
+    metrics = EpisodeMetrics(
+        seed=int(seed), is_success=bool(info["is_success"]) and not terminated, fell=bool(terminated),
+        termination_reason=info.get("termination_reason"), length=length, duration=duration,
+        time_to_balance=balanced_since if info["is_success"] else None,
+        final_posture_error=float(abs(info["link_angles"][0] - math.pi / 2)),
+        distance=distance, mean_speed=distance / duration if duration else 0.0, energy=energy,
+        cost_of_transport=energy / (weight * abs(distance)) if abs(distance) > 0.05 else None,
+        peak_torque=peak, reward=total,
+    )
+    return metrics, trajectory
+
+
+def evaluate(env_id: str, policy_factory, seeds, env_kwargs: dict | None = None, progress: bool = True) -> dict:
+    """Evaluate the policy made by ``policy_factory(env)`` on ``env_id`` over ``seeds``.
+
+    Returns a JSON-ready dict: ``env_id``, ``env_kwargs``, ``success_rate``
+    (with a 95 % Wilson interval), mean/std of return and time to balance,
+    and ``episodes`` (one :class:`EpisodeMetrics` dict each, with ``return``).
+    """
+    env = gym.make(env_id, **(env_kwargs or {}))
+    try:
+        policy = policy_factory(env)
+        episodes = []
+        for seed in tqdm(list(seeds), desc=env_id, disable=not progress, leave=False):
+            metrics, _ = run_episode(env, policy, seed)
+            row = asdict(metrics)
+            row["return"] = row.pop("reward")
+            episodes.append(row)
+    finally:
+        env.close()
+    return summarise(env_id, env_kwargs or {}, episodes)
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """95 % Wilson score interval of a success rate."""
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def summarise(env_id: str, env_kwargs: dict, episodes: list[dict]) -> dict:
+    successes = sum(e["is_success"] for e in episodes)
+    returns = np.array([e["return"] for e in episodes])
+    balance_times = np.array([e["time_to_balance"] for e in episodes if e["time_to_balance"] is not None])
+    return {
+        "env_id": env_id, "env_kwargs": env_kwargs,
+        "success_rate": successes / len(episodes) if episodes else 0.0,
+        "success_interval_95": wilson_interval(successes, len(episodes)),
+        "return_mean": float(returns.mean()) if len(returns) else 0.0,
+        "return_std": float(returns.std()) if len(returns) else 0.0,
+        "time_to_balance_mean": float(balance_times.mean()) if len(balance_times) else None,
+        "time_to_balance_std": float(balance_times.std()) if len(balance_times) else None,
+        "falls": int(sum(e["fell"] for e in episodes)),
+        "episodes": episodes,
+    }
+
+
+def save(result: dict, path: Path) -> None:
+    """Write ``result`` as JSON (and its episodes as CSV beside it)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(result, indent=2))
+    episodes = result["episodes"]
+    if episodes:
+        columns = list(episodes[0])
+        lines = [",".join(columns)] + [",".join("" if e[c] is None else str(e[c]) for c in columns) for e in episodes]
+        path.with_suffix(".csv").write_text("\n".join(lines) + "\n")

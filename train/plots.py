@@ -1,0 +1,59 @@
+"""Figures of one episode: the thesis' response plots (Figs 6.2-6.6) and its
+image sequences (Figs 6.1, 6.7, 6.13) as a strip and a GIF."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import imageio.v2 as imageio  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def response_plot(trajectory, link_names, joint_names, pad_names, title: str, path: Path) -> Path:
+    """Angles, angular velocities, joint torques and ground reaction forces over time."""
+    t = np.asarray(trajectory.time)
+    fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    panels = [
+        (np.asarray(trajectory.link_angles), link_names, "absolute angle [rad]"),
+        (np.asarray(trajectory.link_rates), link_names, "angular velocity [rad/s]"),
+        (np.asarray(trajectory.torques), joint_names, "joint torque [N m]"),
+    ]
+    for ax, (data, names, label) in zip(axes, panels):
+        for k, name in enumerate(names):
+            ax.plot(t, data[:, k], label=name)
+        ax.set_ylabel(label)
+        ax.legend(loc="upper right", fontsize=8)
+        ax.grid(alpha=0.3)
+    forces = np.asarray(trajectory.pad_forces)
+    for k, pad in enumerate(pad_names):
+        axes[3].plot(t, forces[:, k, 1], label=f"{pad} vertical")
+        axes[3].plot(t, forces[:, k, 0], "--", label=f"{pad} horizontal")
+    axes[3].set_ylabel("ground reaction [N]")
+    axes[3].set_xlabel("time [s]")
+    axes[3].legend(loc="upper right", fontsize=8)
+    axes[3].grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def image_strip(frames, path: Path, count: int = 6) -> Path:
+    """``count`` evenly spaced frames side by side (an image sequence figure)."""
+    picks = np.linspace(0, len(frames) - 1, min(count, len(frames))).round().astype(int)
+    strip = np.concatenate([frames[k] for k in picks], axis=1)
+    imageio.imwrite(path, strip)
+    return Path(path)
+
+
+def gif(frames, path: Path, fps: float) -> Path:
+    """An animated GIF of the frames."""
+    imageio.mimsave(path, frames, duration=1.0 / fps, loop=0)
+    return Path(path)
