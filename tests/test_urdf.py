@@ -1,0 +1,72 @@
+"""The URDFs are the generator's output and carry the thesis' masses and lengths."""
+
+import math
+import xml.etree.ElementTree as ET
+
+import pybullet as p
+import pytest
+from pybullet_utils import bullet_client
+
+from bipeds.urdf.generate import body_urdf, urdf_path
+from bipeds.urdf.parameters import BODIES
+
+# Tables 6.1, 6.3, 6.5: (mass kg, length m) per link, body link first
+THESIS_TABLES = {
+    "m2d-2link": {"torso": (2.0, 2.0), "leg": (1.0, 1.0)},
+    "m2d-3link": {"torso": (2.0, 2.0), "thigh": (0.5, 0.5), "shank": (0.5, 0.5)},
+    "m2d-4link": {"torso": (2.0, 2.0), "thigh": (0.5, 0.5), "shank": (0.5, 0.5), "foot": (0.2, 0.3)},
+}
+
+
+@pytest.mark.parametrize("key", sorted(BODIES))
+def test_shipped_urdf_is_the_generator_output(key):
+    assert urdf_path(key).read_text() == body_urdf(BODIES[key]), "regenerate: python -m bipeds.urdf.generate"
+
+
+@pytest.mark.parametrize("key", sorted(THESIS_TABLES))
+def test_urdf_masses_and_lengths_match_the_thesis_table(key):
+    root = ET.parse(urdf_path(key)).getroot()
+    links = {link.get("name"): link for link in root.findall("link")}
+    for name, (mass, length) in THESIS_TABLES[key].items():
+        assert float(links[name].find("inertial/mass").get("value")) == pytest.approx(mass)
+        cylinder = links[name].find("visual/geometry/cylinder")
+        assert float(cylinder.get("length")) == pytest.approx(length)
+        # uniform rod: inertia m l^2 / 12 about the pitch axis (y)
+        assert float(links[name].find("inertial/inertia").get("iyy")) == pytest.approx(mass * length**2 / 12)
+
+
+@pytest.mark.parametrize("key", sorted(THESIS_TABLES))
+def test_pybullet_loads_the_thesis_masses(key):
+    client = bullet_client.BulletClient(p.DIRECT)
+    try:
+        robot = client.loadURDF(str(urdf_path(key)), useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE)
+        masses = {}
+        for j in range(client.getNumJoints(robot)):
+            masses[client.getJointInfo(robot, j)[12].decode()] = client.getDynamicsInfo(robot, j)[0]
+        for name, (mass, _) in THESIS_TABLES[key].items():
+            assert masses[name] == pytest.approx(mass)
+        assert masses["slider_x"] == masses["slider_z"] == 0.0
+    finally:
+        client.disconnect()
+
+
+def test_leg_length_is_hip_to_ground():
+    """A standing 3-link monoped's hip is exactly thigh + shank above the ground."""
+    import bipeds
+
+    env = bipeds.make("m2d-3link", "balance", scenario="still")
+    try:
+        obs, _ = env.reset(seed=0)
+        assert obs[1] == pytest.approx(1.0, abs=1e-9)
+    finally:
+        env.close()
+
+
+def test_changed_parameters_are_validated():
+    body = BODIES["m2d-2link"]
+    with pytest.raises(ValueError, match="link_masses"):
+        body.with_changes(masses={"torso": -1.0})
+    with pytest.raises(ValueError, match="no link"):
+        body.with_changes(lengths={"arm": 1.0})
+    assert body.with_changes(masses={"torso": 3.0}).segment("torso").mass == 3.0
+    assert math.isclose(body.segment("torso").mass, 2.0)
