@@ -8,6 +8,7 @@ indexes raw PyBullet arrays.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -83,7 +84,13 @@ class Body:
         self._mass_links = [self.link_index[s.name] for s in massive]
         self._masses = np.array([s.mass for s in massive])
         self.total_mass = float(self._masses.sum())
+        self._mass_fractions = self._masses / self.total_mass
         self._read_links = self._mass_links + self.pad_links
+        # bound once: the client's attribute lookup costs more than the calls
+        cid = client._client
+        self._joint_states = functools.partial(p.getJointStates, physicsClientId=cid)
+        self._link_states = functools.partial(p.getLinkStates, physicsClientId=cid)
+        self._contact_points = functools.partial(p.getContactPoints, physicsClientId=cid)
         self._pad_row = {link: k for k, link in enumerate(self.pad_links)}
 
         client.setJointMotorControlArray(self.id, self.movable, p.VELOCITY_CONTROL, forces=[0.0] * len(self.movable))
@@ -111,22 +118,19 @@ class Body:
     # -- readings ------------------------------------------------------------
     def read(self, ground_id: int) -> Reading:
         """Measure the body now (one call each for joints, links and contacts)."""
-        client = self.client
-        states = client.getJointStates(self.id, self.movable)
+        states = self._joint_states(self.id, self.movable)
         q = np.array([s[0] for s in states])
         qd = np.array([s[1] for s in states])
-        links = client.getLinkStates(self.id, self._read_links, computeLinkVelocity=1)
+        links = self._link_states(self.id, self._read_links, computeLinkVelocity=1)
         n = len(self._mass_links)
-        positions = np.array([links[k][0] for k in range(n)])
-        velocities = np.array([links[k][6] for k in range(n)])
-        com = self._masses @ positions / self.total_mass
-        com_velocity = self._masses @ velocities / self.total_mass
-        pads = np.array([links[k][0] for k in range(n, len(links))])
+        com = self._mass_fractions @ np.array([links[k][0] for k in range(n)])
+        com_velocity = self._mass_fractions @ np.array([links[k][6] for k in range(n)])
+        pads = np.array([(links[k][0][0], links[k][0][2]) for k in range(n, len(links))])
 
         forces = np.zeros((len(self.pad_links), 2))
         contact = np.zeros(len(self.pad_links), dtype=bool)
         touching = []
-        for point in client.getContactPoints(bodyA=self.id, bodyB=ground_id):
+        for point in self._contact_points(bodyA=self.id, bodyB=ground_id):
             if point[8] > CONTACT_DISTANCE:
                 continue
             row = self._pad_row.get(point[3])
@@ -143,8 +147,8 @@ class Body:
             q=q, qd=qd,
             link_angles=self._angle_offset + self._angle_map @ q,
             link_rates=self._angle_map @ qd,
-            com=com[[0, 2]], com_velocity=com_velocity[[0, 2]],
-            pad_positions=pads[:, [0, 2]], pad_forces=forces,
+            com=com[::2], com_velocity=com_velocity[::2],
+            pad_positions=pads, pad_forces=forces,
             pad_contact=contact,
             touching_links=tuple(touching),
         )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import tempfile
@@ -20,7 +21,7 @@ from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
                                      body_parameters)
 
-MAX_RATE = 100.0  # m/s or rad/s: any joint faster than this is a physics blow-up
+MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
 
 
 class BipedEnv(gym.Env):
@@ -112,6 +113,12 @@ class BipedEnv(gym.Env):
         self.observation_space = spaces.Box(-np.inf, np.inf, (2 * n + len(self.body.pad_names),), np.float32)
         self.torque_joint_names = tuple(s.joint for s in self.body.torque_segments)
         self._torques = np.zeros(len(self.body.torque_joints))
+        self._torso = self.body.link_index[self.params.segments[0].name]
+        self._servo_forces = [EXTENSION_FORCE] * len(self.body.servo_joints)
+        self._servo_gains = [1.0] * len(self.body.servo_joints)
+        # bound once: BulletClient's attribute lookup costs more than these calls
+        self._set_motors = functools.partial(p.setJointMotorControlArray, physicsClientId=client._client)
+        self._step_simulation = functools.partial(p.stepSimulation, physicsClientId=client._client)
         self._reading = None
         self.time = 0.0
 
@@ -151,43 +158,45 @@ class BipedEnv(gym.Env):
         self.time = 0.0
         self._torques[:] = 0.0
         self._reading = self.body.read(self.ground)
-        return self._observation(), self._info(self._reading, dict.fromkeys(self.reward_weights, 0.0))
+        return self._observation(), self._info(self._reading, posture.assess(self._reading),
+                                               dict.fromkeys(self.reward_weights, 0.0))
 
     def step(self, action):
         action = self._check_action(action)
-        body, client = self.body, self._client
+        body = self.body
         n_torque = len(body.torque_joints)
         self._torques = action[:n_torque] * body.torque_limits
         if body.servo_joints:
-            targets = np.where(action[n_torque:] < 0, -EXTENSION_RANGE[0], EXTENSION_RANGE[1]) * action[n_torque:]
-            client.setJointMotorControlArray(body.id, body.servo_joints, p.POSITION_CONTROL, targetPositions=targets,
-                                             forces=[EXTENSION_FORCE] * len(targets),
-                                             positionGains=[1.0] * len(targets), velocityGains=[1.0] * len(targets))
+            stroke = action[n_torque:]
+            targets = np.where(stroke < 0, -EXTENSION_RANGE[0], EXTENSION_RANGE[1]) * stroke
+            self._set_motors(body.id, body.servo_joints, p.POSITION_CONTROL, targetPositions=targets,
+                             forces=self._servo_forces, positionGains=self._servo_gains,
+                             velocityGains=self._servo_gains)
         torques = self._torques.tolist()
-        torso = body.link_index[self.params.segments[0].name]
         for k in range(self.frame_skip):
-            client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
+            self._set_motors(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
             push = self.task.external_force(self.time + k * self.physics_dt)
-            if push:
-                client.applyExternalForce(body.id, torso, [push, 0.0, 0.0], [0.0, 0.0, 0.0], p.LINK_FRAME)
-            client.stepSimulation()
+            if push:  # horizontal in the world, given in the body link's frame
+                pitch = float(self._reading.q[2])
+                self._client.applyExternalForce(body.id, self._torso, [push * math.cos(pitch), 0.0,
+                                                -push * math.sin(pitch)], [0.0, 0.0, 0.0], p.LINK_FRAME)
+            self._step_simulation()
         self.time += self.dt
         reading = self._reading = body.read(self.ground)
 
-        blown_up = not (np.all(np.isfinite(reading.q)) and np.all(np.isfinite(reading.qd))) or (
-            np.max(np.abs(reading.qd)) > MAX_RATE)
-        if blown_up:
+        if not (np.abs(reading.qd).max() <= MAX_RATE and np.isfinite(reading.q).all()):  # NaN fails both
             reason = "physics blow-up: non-finite or runaway joint state"
+            state = None
             weighted = dict.fromkeys(self.reward_weights, 0.0)
         else:
-            reason = posture.fall_reason(reading) if self.terminate_when_fallen else None
-            terms = reward_terms(reading, action)
+            state = posture.assess(reading)
+            reason = state.fall_reason if self.terminate_when_fallen else None
+            terms = reward_terms(state, action)
             weighted = {k: self.reward_weights[k] * v for k, v in terms.items()}
-        info = self._info(reading, weighted)
+        info = self._info(reading, state, weighted)
         if reason is not None:
             info["termination_reason"] = reason
-            info["is_success"] = False
-        observation = np.zeros(self.observation_space.shape, np.float32) if blown_up else self._observation()
+        observation = self._observation() if state is not None else np.zeros(self.observation_space.shape, np.float32)
         if self.render_mode == "human":
             self.render()
         return observation, float(sum(weighted.values())), reason is not None, False, info
@@ -213,25 +222,27 @@ class BipedEnv(gym.Env):
 
     # -- internals ---------------------------------------------------------------
     def _check_action(self, action) -> np.ndarray:
+        if action is None or isinstance(action, (str, bytes)):
+            raise TypeError(f"action must be an array of {self.action_space.shape[0]} numbers, got {action!r}")
         try:
             action = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError):
             raise TypeError(f"action must be an array of {self.action_space.shape[0]} numbers, got {action!r}") from None
         if action.shape != self.action_space.shape:
             raise ValueError(f"action must have shape {self.action_space.shape}, got {action.shape}")
-        if not np.all(np.isfinite(action)):
+        if not np.isfinite(action).all():
             raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-        return np.clip(action, -1.0, 1.0)
+        return action.clip(-1.0, 1.0)
 
     def _observation(self) -> np.ndarray:
         r = self._reading
         return np.concatenate([r.q, r.qd, r.pad_contact]).astype(np.float32)
 
-    def _info(self, reading, weighted: dict[str, float]) -> dict:
+    def _info(self, reading, state, weighted: dict[str, float]) -> dict:
         info = {f"reward_{k}": v for k, v in weighted.items()}
         info.update(
             time=self.time,
-            is_success=posture.is_balanced(reading) and posture.fall_reason(reading) is None,
+            is_success=state is not None and state.balanced,
             com=reading.com, com_velocity=reading.com_velocity,
             link_angles=reading.link_angles, link_rates=reading.link_rates,
             pad_forces=reading.pad_forces, pad_contact=reading.pad_contact,

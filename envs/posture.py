@@ -12,8 +12,7 @@ past ``FALL_ANGLE``.
 from __future__ import annotations
 
 import math
-
-import numpy as np
+from dataclasses import dataclass
 
 from bipeds.envs.body import Reading
 
@@ -24,39 +23,39 @@ RATE_TOLERANCE = 0.30  # rad/s, body-link angular rate
 FALL_ANGLE = 1.0  # rad from upright
 
 
-def upright_error(reading: Reading) -> float:
-    """|body angle - pi/2| in rad (the body link is the first link)."""
-    return abs(reading.link_angles[0] - math.pi / 2)
+@dataclass(frozen=True, slots=True)
+class Posture:
+    """The posture figures of one reading (computed once per step)."""
+
+    upright_error: float  # rad, |body angle - pi/2|
+    cg_offset: float  # m the centre of mass lies outside the support span
+    speed: float  # m/s of the centre of mass
+    rate: float  # rad/s of the body link
+    supported: bool  # a pad touches the ground
+    fall_reason: str | None
+
+    @property
+    def balanced(self) -> bool:
+        """Balanced and still, and not fallen."""
+        return (self.supported and self.fall_reason is None and self.upright_error < UPRIGHT_TOLERANCE
+                and self.cg_offset < CG_TOLERANCE and self.speed < SPEED_TOLERANCE
+                and self.rate < RATE_TOLERANCE)
 
 
-def support_span(reading: Reading) -> tuple[float, float]:
-    """x-interval of the contacting pads, or of all pads when none touches."""
-    xs = reading.pad_positions[reading.pad_contact, 0] if reading.pad_contact.any() else reading.pad_positions[:, 0]
-    return float(xs.min()), float(xs.max())
-
-
-def cg_offset(reading: Reading) -> float:
-    """Horizontal distance (m) of the centre of mass outside the support span."""
-    low, high = support_span(reading)
-    x = float(reading.com[0])
-    return max(low - x, 0.0, x - high)
-
-
-def is_balanced(reading: Reading) -> bool:
-    """Balanced and still (see the module docstring for the thresholds)."""
-    return bool(
-        reading.pad_contact.any()
-        and upright_error(reading) < UPRIGHT_TOLERANCE
-        and cg_offset(reading) < CG_TOLERANCE
-        and float(np.hypot(*reading.com_velocity)) < SPEED_TOLERANCE
-        and abs(reading.link_rates[0]) < RATE_TOLERANCE
-    )
-
-
-def fall_reason(reading: Reading) -> str | None:
-    """Why the body has fallen, or None while it has not."""
+def assess(reading: Reading) -> Posture:
+    """The posture of ``reading`` (see the module docstring)."""
+    contact = reading.pad_contact.tolist()
+    xs = [x for (x, _), c in zip(reading.pad_positions.tolist(), contact) if c]
+    if not xs:  # in the air: the support is where the pads are
+        xs = reading.pad_positions[:, 0].tolist()
+    x, _ = reading.com.tolist()
+    vx, vz = reading.com_velocity.tolist()
+    upright = abs(float(reading.link_angles[0]) - math.pi / 2)
     if reading.touching_links:
-        return f"fall: {reading.touching_links[0]} touched the ground"
-    if upright_error(reading) > FALL_ANGLE:
-        return "fall: body tipped past the fall angle"
-    return None
+        reason = f"fall: {reading.touching_links[0]} touched the ground"
+    elif upright > FALL_ANGLE:
+        reason = "fall: body tipped past the fall angle"
+    else:
+        reason = None
+    return Posture(upright, max(min(xs) - x, 0.0, x - max(xs)), math.hypot(vx, vz),
+                   abs(float(reading.link_rates[0])), any(contact), reason)

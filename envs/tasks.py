@@ -33,13 +33,14 @@ PUSH_DURATION = 0.1  # s over which a push impulse is spread
 STILL_DROP_RAISE = 0.5  # m the "still" drop is raised above the thesis height
 
 
-def reward_terms(reading, action: np.ndarray) -> dict[str, float]:
+def reward_terms(state: posture.Posture, action: np.ndarray) -> dict[str, float]:
     """Unweighted tolerance terms in [0, 1] for balancing (all tasks here)."""
+    effort = math.sqrt(float(action @ action) / len(action)) if len(action) else 0.0
     return {
-        "upright": tolerance(posture.upright_error(reading), (0.0, 0.05), margin=0.5),
-        "over_support": tolerance(posture.cg_offset(reading), (0.0, 0.02), margin=0.3),
-        "still": tolerance(float(np.hypot(*reading.com_velocity)), (0.0, 0.05), margin=1.0),
-        "effort": tolerance(float(np.sqrt(np.mean(np.square(action)))), (0.0, 0.0), margin=1.0),
+        "upright": tolerance(state.upright_error, (0.0, 0.05), margin=0.5),
+        "over_support": tolerance(state.cg_offset, (0.0, 0.02), margin=0.3),
+        "still": tolerance(state.speed, (0.0, 0.05), margin=1.0),
+        "effort": tolerance(effort, (0.0, 0.0), margin=1.0),
     }
 
 

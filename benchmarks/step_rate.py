@@ -1,0 +1,106 @@
+"""Environment steps per second: each monoped id, the same stepping done raw in
+PyBullet, and Gymnasium's MuJoCo Walker2d-v5, measured side by side.
+
+    python benchmarks/step_rate.py [--steps 20000]
+
+The raw loop steps the same world with only what any PyBullet env must do per
+control step: set the joint torques before each of the ``frame_skip`` physics
+steps (PyBullet clears them after every step) and read the joint states once.  Prints steps/s and the ratio
+env / raw and env / Walker2d-v5.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+import pybullet as p
+
+import bipeds.envs  # noqa: F401
+from bipeds.envs.registry import registered_ids
+
+
+def env_rate(env_id: str, steps: int, unwrapped: bool = False) -> tuple[float, list[int]]:
+    """Steps/s of the env (through ``gym.make``'s wrappers unless ``unwrapped``)
+    and the step indices at which it reset."""
+    env = gym.make(env_id)
+    target = env.unwrapped if unwrapped else env
+    actions = np.random.default_rng(0).uniform(-0.05, 0.05, (steps, *env.action_space.shape)).astype(np.float32)
+    resets = []
+    target.reset(seed=0)
+    start = time.perf_counter()
+    for k in range(steps):
+        _, _, terminated, truncated, _ = target.step(actions[k])
+        if terminated or truncated:
+            target.reset(seed=0)
+            resets.append(k)
+    rate = steps / (time.perf_counter() - start)
+    env.close()
+    return rate, resets
+
+
+def raw_rate(env_id: str, steps: int, resets: list[int]) -> float:
+    """The same world (the env's own client, ground, body, pad compliance and
+    initial state) stepped with bare PyBullet calls: torques before each of the
+    ``frame_skip`` physics steps, one joint-state read per control step, and a
+    ``restoreState`` wherever the env reset."""
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=0)
+    client, body = env._client, env.body
+    start_state = client.saveState()
+    scale = body.torque_limits
+    actions = np.random.default_rng(0).uniform(-0.05, 0.05, (steps, len(scale))) * scale
+    reset_at = set(resets)
+    start = time.perf_counter()
+    for k in range(steps):
+        torques = actions[k].tolist()
+        for _ in range(env.frame_skip):
+            client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
+            client.stepSimulation()
+        client.getJointStates(body.id, body.movable)
+        if k in reset_at:
+            client.restoreState(start_state)
+    rate = steps / (time.perf_counter() - start)
+    env.close()
+    return rate
+
+
+def walker_rate(steps: int) -> float | None:
+    try:
+        env = gym.make("Walker2d-v5")
+    except Exception as error:  # mujoco not installed
+        print(f"Walker2d-v5 unavailable: {error}")
+        return None
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, (steps, *env.action_space.shape)).astype(np.float32)
+    env.reset(seed=0)
+    start = time.perf_counter()
+    for k in range(steps):
+        _, _, terminated, truncated, _ = env.step(actions[k])
+        if terminated or truncated:
+            env.reset()
+    rate = steps / (time.perf_counter() - start)
+    env.close()
+    return rate
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=20000)
+    args = parser.parse_args()
+    walker = walker_rate(args.steps)
+    if walker:
+        print(f"{'Walker2d-v5 (MuJoCo, gym.make)':40s} {walker:9.0f} steps/s")
+    print(f"{'id':32s} {'env':>9s} {'unwrapped':>10s} {'raw':>9s} {'env/raw':>8s} {'unwr/raw':>9s} {'env/walker':>10s}")
+    for env_id in registered_ids():
+        env, resets = env_rate(env_id, args.steps)
+        bare, _ = env_rate(env_id, args.steps, unwrapped=True)
+        raw = raw_rate(env_id, args.steps, resets)
+        versus = f"{env / walker:10.2f}" if walker else f"{'-':>10s}"
+        print(f"{env_id:32s} {env:9.0f} {bare:10.0f} {raw:9.0f} {env / raw:8.2f} {bare / raw:9.2f} {versus}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,228 @@
+"""Every registered id behaves as a Gymnasium environment should."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pybullet as p
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import bipeds
+import bipeds.envs
+from bipeds.baselines import reference_policy
+from bipeds.envs.registry import registered_ids
+
+IDS = registered_ids()
+
+
+def test_ids_follow_the_naming_scheme():
+    assert "bipeds/M2D2Link-Drop-v0" in IDS and "bipeds/M2D4Link-Incline-v0" in IDS
+    assert len(IDS) == 9
+    for env_id in IDS:
+        assert gym.spec(env_id).max_episode_steps == 600
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_gymnasium_check_env(env_id):
+    env = gym.make(env_id)
+    try:
+        check_env(env.unwrapped, skip_render_check=True)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_sb3_check_env(env_id):
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = gym.make(env_id)
+    try:
+        sb3_check_env(env.unwrapped, warn=True)
+    finally:
+        env.close()
+
+
+def rollout(env, seed, steps=120):
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    trace = [obs]
+    for _ in range(steps):
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        trace.append(np.append(obs, reward))
+        if terminated or truncated:
+            break
+    return trace
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_same_seed_same_trajectory(env_id):
+    first, second = gym.make(env_id), gym.make(env_id)
+    try:
+        rollout(second, seed=99)  # a previous episode must not leak into the next
+        a, b = rollout(first, seed=7), rollout(second, seed=7)
+        assert len(a) == len(b)
+        for x, y in zip(a, b):
+            np.testing.assert_array_equal(x, y)
+        c = rollout(first, seed=8)
+        assert not np.array_equal(a[0], c[0])
+    finally:
+        first.close()
+        second.close()
+
+
+@pytest.mark.parametrize("env_id", ["bipeds/M2D2Link-Drop-v0", "bipeds/M2D4Link-Balance-v0"])
+def test_reward_terms_sum_to_the_reward_and_lie_in_unit_interval(env_id):
+    env = gym.make(env_id)
+    try:
+        env.reset(seed=0)
+        for _ in range(50):
+            _, reward, terminated, truncated, info = env.step(env.action_space.sample())
+            terms = {k: v for k, v in info.items() if k.startswith("reward_")}
+            assert set(terms) == {"reward_upright", "reward_over_support", "reward_still", "reward_effort"}
+            assert sum(terms.values()) == pytest.approx(reward)
+            assert 0.0 <= reward <= 1.0
+            if terminated or truncated:
+                break
+    finally:
+        env.close()
+
+
+def test_info_carries_the_physical_state():
+    env = bipeds.make("m2d-4link", "balance", scenario="still")
+    policy = reference_policy(env)
+    try:
+        obs, info = env.reset(seed=0)
+        assert info["link_angles"][0] == pytest.approx(math.pi / 2)
+        assert info["pad_forces"].shape == (2, 2) and info["pad_contact"].all()
+        for _ in range(120):
+            obs, _, _, _, info = env.step(policy.predict(obs)[0])
+        weight = env.unwrapped.body.total_mass * 9.81
+        assert info["pad_forces"][:, 1].sum() == pytest.approx(weight, rel=0.05)
+        assert info["is_success"]
+        assert set(info) >= {"com", "com_velocity", "link_rates", "torques", "time", "slope_deg", "mu"}
+    finally:
+        env.close()
+
+
+def test_a_fall_terminates_and_the_time_limit_truncates():
+    env = bipeds.make("m2d-2link", "balance", scenario="still")
+    try:
+        env.reset(seed=0)
+        terminated = truncated = False
+        while not (terminated or truncated):
+            _, _, terminated, truncated, info = env.step(np.array([0.2, 0.0]))
+        assert terminated and not truncated and info["termination_reason"].startswith("fall")
+        assert not info["is_success"]
+    finally:
+        env.close()
+    env = bipeds.make("m2d-4link", "balance", scenario="still")
+    policy = reference_policy(env)
+    try:
+        obs, _ = env.reset(seed=0)
+        steps, terminated, truncated = 0, False, False
+        while not (terminated or truncated):
+            obs, _, terminated, truncated, _ = env.step(policy.predict(obs)[0])
+            steps += 1
+        assert truncated and not terminated and steps == 600
+    finally:
+        env.close()
+
+
+def test_physics_blow_up_ends_the_episode_with_a_reason():
+    env = bipeds.make("m2d-3link", "drop", scenario="still", terminate_when_fallen=False)
+    try:
+        env.reset(seed=0)
+        base = env.unwrapped
+        base.body.set_state(np.array([0.0, 2.0, 0.0, 0.0, 0.0]), np.full(5, 150.0))
+        _, reward, terminated, _, info = env.step(np.zeros(2))
+        assert terminated and info["termination_reason"].startswith("physics blow-up") and reward == 0.0
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("action, error", [
+    (np.zeros(3), ValueError), (np.array([np.nan, 0.0]), ValueError), (np.array([np.inf, 0.0]), ValueError),
+    ("left", TypeError), (None, TypeError)])
+def test_bad_actions_raise_clear_errors(action, error):
+    env = bipeds.make("m2d-2link", "drop")
+    try:
+        env.reset(seed=0)
+        with pytest.raises(error, match="action"):
+            env.unwrapped.step(action)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"mu": -0.1}, "mu"), ({"slope_deg": 46.0}, "slope_deg"), ({"slope_deg": (10.0, 5.0)}, "slope_deg"),
+    ({"link_masses": {"torso": -2.0}}, "link_masses"), ({"link_lengths": {"tail": 1.0}}, "link_lengths"),
+    ({"scenario": "moon"}, "scenario"), ({"frame_skip": 0}, "frame_skip"), ({"physics_dt": 1.0}, "physics_dt"),
+    ({"drop_height": (-1.0, 0.5)}, "drop_height"), ({"reward_weights": {"speed": 1.0}}, "reward_weights"),
+    ({"render_mode": "video"}, "render_mode"), ({"mu": "high"}, "mu")])
+def test_bad_keywords_raise_clear_errors(kwargs, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        bipeds.make("m2d-2link", "drop", **kwargs)
+
+
+def test_unknown_body_and_task_names():
+    with pytest.raises(ValueError, match="body must be one of"):
+        bipeds.make("m2d-9link", "drop")
+    with pytest.raises(ValueError, match="task must be one of"):
+        bipeds.make("m2d-2link", "fly")
+
+
+def test_rgb_array_renders_headless():
+    env = bipeds.make("m2d-3link", "drop", render_mode="rgb_array", width=160, height=120)
+    try:
+        env.reset(seed=0)
+        frame = env.render()
+        assert frame.shape == (120, 160, 3) and frame.dtype == np.uint8 and frame.std() > 1
+    finally:
+        env.close()
+
+
+def test_changed_link_masses_change_the_simulated_body():
+    env = bipeds.make("m2d-2link", "balance", link_masses={"torso": 4.0})
+    try:
+        assert env.unwrapped.body.total_mass == pytest.approx(5.05)
+    finally:
+        env.close()
+
+
+def _connected_clients():
+    return sum(p.getConnectionInfo(physicsClientId=k)["isConnected"] for k in range(64))
+
+
+def _rss_mb():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * 4096 / 2**20
+
+
+def test_200_create_reset_close_cycles_leak_no_clients_or_memory():
+    before = _connected_clients()
+    for _ in range(20):  # warm-up: allocator pools, import caches
+        env = gym.make("bipeds/M2D3Link-Drop-v0")
+        env.reset(seed=0)
+        env.close()
+    rss = _rss_mb()
+    for k in range(200):
+        env = gym.make("bipeds/M2D3Link-Drop-v0")
+        env.reset(seed=k)
+        env.step(env.action_space.sample())
+        env.close()
+    assert _connected_clients() == before
+    assert _rss_mb() - rss < 30.0
+
+
+def test_many_resets_of_one_env_do_not_grow_memory():
+    env = gym.make("bipeds/M2D4Link-Drop-v0")
+    try:
+        for k in range(50):
+            env.reset(seed=k)
+        rss = _rss_mb()
+        for k in range(1000):
+            env.reset(seed=k)
+        assert _rss_mb() - rss < 10.0
+    finally:
+        env.close()
