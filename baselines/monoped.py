@@ -91,7 +91,8 @@ class MonopedReference:
         q, qd = obs[: self.n], obs[self.n: 2 * self.n]
         torques = self._balance(q, qd) if landed else self._land(q, qd)
         action = np.zeros(self.n_actions)
-        action[: len(torques)] = np.clip(torques / self.torque_limits, -1.0, 1.0)
+        scaled = torques / self.torque_limits
+        action[: len(torques)] = scaled / max(1.0, float(np.abs(scaled).max(initial=0.0)))  # keep u's direction
         return action
 
     def pendulum_state(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:

@@ -7,8 +7,9 @@ step; success and falling are defined once, in :mod:`bipeds.envs.posture`.
 * ``drop`` (thesis 6.1): released above the ground; scenarios ``"thesis"``
   (Tables 6.2, 6.4, 6.6: launched at 2 m/s forward, 5 m/s up), ``"still"``
   (the thesis pose, no velocity, 0.5 m higher) and ``"random"`` (seeded:
-  clearance ``drop_height``, velocities ``vx_range`` / ``vz_range``, angle noise
-  ``reset_noise_scale`` about the thesis pose).
+  the upright pose with every joint angle perturbed by up to
+  ``reset_noise_scale``, pad clearance ``drop_height``, velocities
+  ``vx_range`` / ``vz_range``).
 * ``balance`` (6.2): standing on the foot near equilibrium; scenario
   ``"random"`` perturbs every link angle and rate by ``reset_noise_scale`` and
   pushes the body link with a horizontal impulse drawn from ``push_impulse``
@@ -93,8 +94,9 @@ class Drop(Task):
     def initial_state(self, body, terrain, rng):
         thesis = THESIS_DROPS[body.params.key]
         if self.scenario == "random":
-            angles = {k: v + rng.uniform(-1, 1) * self.reset_noise_scale for k, v in thesis.angles.items()}
-            q = body.joint_vector(0.0, 3.0, angles)
+            q = body.joint_vector(0.0, 3.0, {})
+            revolute = np.flatnonzero(body.revolute_mask)
+            q[revolute] += rng.uniform(-1, 1, len(revolute)) * self.reset_noise_scale
             qd = np.zeros_like(q)
             qd[0], qd[1] = rng.uniform(*self.vx_range), rng.uniform(*self.vz_range)
             return self._place(body, terrain, q, qd, rng.uniform(*self.drop_height))
@@ -120,7 +122,7 @@ class Balance(Task):
     scenarios = ("random", "still")
 
     def __init__(self, scenario: str = "random", push_impulse=(0.1, 0.4), push_time=(1.0, 2.0),
-                 reset_noise_scale: float = 0.03):
+                 reset_noise_scale: float = 0.01):
         super().__init__(scenario, reset_noise_scale)
         self.push_impulse = _range("push_impulse", push_impulse, 0.0, 20.0)
         self.push_time = _range("push_time", push_time, 0.0, self.duration)
