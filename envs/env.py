@@ -97,8 +97,9 @@ class BipedEnv(gym.Env):
         client.setPhysicsEngineParameter(fixedTimeStep=physics_dt, numSubSteps=0)
         self.ground = self.terrain.build(client)
         self.body = self._load_body(client, link_masses or link_lengths)
-        for link in [-1, *self.body.link_index.values()]:
-            client.changeDynamics(self.body.id, link, lateralFriction=1.0, restitution=0.0)
+        for link in [-1, *self.body.link_index.values()]:  # no drag: PyBullet's default damps every link
+            client.changeDynamics(self.body.id, link, lateralFriction=1.0, restitution=0.0,
+                                  linearDamping=0.0, angularDamping=0.0)
         for link in self.body.pad_links:
             client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
         self._saved = client.saveState()

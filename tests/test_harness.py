@@ -1,0 +1,60 @@
+"""The evaluation harness and the command line."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+
+from bipeds.baselines import reference_policy
+from bipeds.train.evaluate import evaluate, wilson_interval
+
+
+def test_same_seeds_same_metrics():
+    first = evaluate("bipeds/M2D2Link-Drop-v0", reference_policy, [3, 4], progress=False)
+    second = evaluate("bipeds/M2D2Link-Drop-v0", reference_policy, [3, 4], progress=False)
+    assert first == second
+    episode = first["episodes"][0]
+    assert {"seed", "is_success", "return", "length", "time_to_balance", "energy", "peak_torque",
+            "final_posture_error", "distance", "mean_speed", "cost_of_transport", "fell"} <= set(episode)
+    assert episode["energy"] > 0 and episode["peak_torque"] > 0
+
+
+def test_wilson_interval():
+    low, high = wilson_interval(20, 20)
+    assert high == 1.0 and 0.8 < low < 0.9
+    assert wilson_interval(0, 10)[0] == 0.0
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "bipeds.cli", *args], capture_output=True, text=True)
+
+
+def test_cli_list_and_eval(tmp_path):
+    listing = run_cli("list")
+    assert listing.returncode == 0 and "bipeds/M2D3Link-Incline-v0" in listing.stdout
+    out = tmp_path / "eval.json"
+    result = run_cli("eval", "bipeds/M2D4Link-Balance-v0", "--policy", "reference", "--episodes", "2",
+                     "--seed", "5", "--env-kwargs", "mu=0.8", "push_impulse=[0.1, 0.2]", "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    data = json.loads(out.read_text())
+    assert data["env_id"] == "bipeds/M2D4Link-Balance-v0" and data["policy"] == "reference"
+    assert data["env_kwargs"] == {"mu": 0.8, "push_impulse": [0.1, 0.2]}
+    assert [e["seed"] for e in data["episodes"]] == [5, 6] and data["success_rate"] == 1.0
+    assert out.with_suffix(".csv").exists()
+
+
+def test_cli_reports_bad_arguments_clearly():
+    result = run_cli("eval", "bipeds/M2D2Link-Drop-v0", "--episodes", "1", "--env-kwargs", "mu=-3")
+    assert result.returncode == 2 and "mu must lie in" in result.stderr
+    result = run_cli("gains", "m2d-7link")
+    assert result.returncode == 2 and "body must be one of" in result.stderr
+
+
+def test_cli_run_writes_plots_and_gif(tmp_path):
+    result = run_cli("run", "bipeds/M2D2Link-Balance-v0", "--env-kwargs", "scenario=still", "--out", str(tmp_path),
+                     "--frame-every", "60")
+    assert result.returncode == 0, result.stderr
+    names = {p.name for p in tmp_path.iterdir()}
+    assert names == {"M2D2Link-Balance-v0-response.png", "M2D2Link-Balance-v0-strip.png", "M2D2Link-Balance-v0.gif"}
+    assert np.all([p.stat().st_size > 1000 for p in tmp_path.iterdir()])

@@ -1,0 +1,95 @@
+"""The reference policies do what the thesis says they do (seeded, short runs)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import bipeds
+from bipeds.baselines import reference_policy
+from bipeds.baselines.landing import touchdown_angle
+from bipeds.train.evaluate import run_episode
+from bipeds.urdf.parameters import GRAVITY
+
+
+def outcome(body, task, seed=0, **kwargs):
+    env = bipeds.make(body, task, **kwargs)
+    try:
+        return run_episode(env, reference_policy(env), seed)[0]
+    finally:
+        env.close()
+
+
+def test_2link_thesis_drop_lands_and_balances():
+    """Table 6.2: launched at 2 m/s forward, 5 m/s up; balance action settles (6.1.1: ~3.5 s)."""
+    metrics = outcome("m2d-2link", "drop", scenario="thesis")
+    assert metrics.is_success and not metrics.fell
+    assert 1.0 < metrics.time_to_balance < 4.0
+    assert metrics.distance > 1.5  # it really travelled before landing
+
+
+def test_4link_thesis_drop_lands_and_balances():
+    assert outcome("m2d-4link", "drop", scenario="thesis").is_success
+
+
+@pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])
+def test_zero_velocity_drop_balances(body):
+    assert outcome(body, "drop", scenario="still").is_success
+
+
+@pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_balance_survives_perturbation_and_push(body, seed):
+    metrics = outcome(body, "balance", seed=seed)
+    assert metrics.is_success and not metrics.fell
+
+
+@pytest.mark.parametrize("body", ["m2d-2link", "m2d-4link"])
+def test_drop_onto_a_gentle_incline(body):
+    assert outcome(body, "incline", scenario="still", slope_deg=5.0).is_success
+
+
+CENTRED_DROP = dict(vx_range=(0.0, 0.0), vz_range=(0.0, 0.0), reset_noise_scale=0.0, drop_height=(0.2, 0.2))
+
+
+@pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])
+def test_low_friction_balances_when_the_cg_lands_over_the_foot(body):
+    """6.2.5: with the CG landing near the foot all systems balanced down to mu = 0.1 ..."""
+    assert outcome(body, "drop", mu=0.1, **CENTRED_DROP).is_success
+
+
+def test_low_friction_fails_when_the_landing_is_offset():
+    """... while recovering from a large contact offset needed far more friction."""
+    assert not outcome("m2d-2link", "drop", scenario="still", mu=0.1).is_success
+    assert outcome("m2d-2link", "drop", scenario="still", mu=1.0).is_success
+
+
+def test_reference_policy_uses_only_the_observation():
+    env = bipeds.make("m2d-3link", "drop", scenario="thesis")
+    policy = reference_policy(env)
+    try:
+        obs, _ = env.reset(seed=0)
+        action, _ = policy.predict(obs.copy())
+        again, _ = reference_policy(env).predict(obs.copy())
+        np.testing.assert_array_equal(action, again)
+        batch, state = policy.predict(np.stack([obs, obs]), state=None, episode_start=np.array([True, True]))
+        np.testing.assert_array_equal(batch[0], batch[1])
+        assert env.action_space.contains(action)
+    finally:
+        env.close()
+
+
+def test_touchdown_angle_solves_eq_5_19():
+    height, vx, vz, l_cg = 1.8, 2.0, 1.0, 1.4
+    theta = touchdown_angle(height, vx, vz, l_cg)
+    vz_td = -math.sqrt(vz**2 + 2 * GRAVITY * (height - l_cg * math.cos(theta)))  # eq 5.12
+    lhs = (vz_td * math.sin(theta) + vx * math.cos(theta)) ** 2  # eq 5.19
+    assert lhs == pytest.approx(2 * GRAVITY * l_cg * (1 - math.cos(theta)), rel=1e-6)
+    assert 0.0 < theta < 0.5  # foot ahead of the CG when moving forward
+    assert touchdown_angle(height, -vx, vz, l_cg) == pytest.approx(-theta)
+    assert touchdown_angle(height, 0.0, vz, l_cg) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_faster_landings_need_the_foot_further_ahead():
+    angles = [touchdown_angle(1.5, vx, 0.0, 1.3) for vx in (0.5, 1.0, 2.0)]
+    assert angles == sorted(angles)
