@@ -27,7 +27,7 @@ PRINTED_4LINK = np.array([  # eq 6.1
 @pytest.mark.parametrize("key, printed", [("m2d-2link", PRINTED_2LINK), ("m2d-3link", PRINTED_3LINK)])
 def test_computed_gains_match_the_printed_ones(key, printed):
     gains = balance_gains(BODIES[key])
-    np.testing.assert_allclose(-gains.K, printed, rtol=2e-5, atol=2e-3)
+    np.testing.assert_allclose(-gains.K, printed, rtol=0, atol=1e-3)
 
 
 def test_4link_gains_are_close_to_eq_6_1():

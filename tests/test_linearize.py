@@ -54,10 +54,9 @@ def test_double_inverted_pendulum_2link():
     model = pinned_model(BODIES["m2d-2link"])
     A, B = interleaved(model)
     A_ref, B_ref = analytic_chain([1.0, 2.0], [1.0, 2.0], [0.0, 0.0], [1])
-    # the extension's 50 g foot sits at the pin; only its 2e-5 kg m^2 of rod
-    # inertia turns with the leg, a 3e-5 relative difference
-    np.testing.assert_allclose(A, A_ref, rtol=1e-4, atol=1e-6)
-    np.testing.assert_allclose(B, -B_ref, rtol=1e-4, atol=1e-6)
+    # the extension's 50 g foot is a point mass at the pin: it leaves the model unchanged
+    np.testing.assert_allclose(A, A_ref, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(B, -B_ref, rtol=1e-5, atol=1e-6)
     assert model.links == ("leg", "torso") and model.inputs == ("hip",)
 
 

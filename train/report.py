@@ -26,6 +26,15 @@ from bipeds.urdf.parameters import body_parameters
 
 NAMED_SCENARIOS = {"drop": ("thesis", "still"), "incline": ("thesis", "still"), "balance": ("still",)}
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
+SWEEP_SEEDS = 4
+# where the reference policy stops working: friction (6.2.5), slope, landing speed
+SWEEPS = {
+    "friction mu (random drop)": ("drop", "mu", (0.1, 0.2, 0.5, 1.0), {}),
+    "slope_deg (random drop onto the incline)": ("incline", "slope_deg", (-15.0, -10.0, -5.0, 5.0, 10.0, 15.0), {}),
+    "horizontal landing speed vx m/s (0.3 m drop)": ("drop", "vx_range", (0.0, 0.5, 1.0, 1.5, 2.0),
+                                                     {"vz_range": (0.0, 0.0), "drop_height": (0.3, 0.3),
+                                                      "reset_noise_scale": 0.02}),
+}
 
 
 def _fmt(mean, std, digits=2) -> str:
@@ -46,6 +55,27 @@ def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
         env.close()
     return {"plot": plot.name, "strip": strip.name, "gif": animation.name, "scenario": scenario,
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance}
+
+
+def _sweep_lines(seed: int) -> list[str]:
+    """Success rates of the reference policy across friction, slope and landing speed."""
+    lines = ["## Limits: success over parameter sweeps", "",
+             f"{SWEEP_SEEDS} seeded episodes per cell (seeds {seed}-{seed + SWEEP_SEEDS - 1}).", ""]
+    for title, (task, key, values, extra) in tqdm(SWEEPS.items(), desc="sweeps"):
+        lines += [f"### {title}", "", "| body | " + " | ".join(str(v) for v in values) + " |",
+                  "|---|" + "---|" * len(values)]
+        for body, tasks in BODY_TASKS.items():
+            if task not in tasks:
+                continue
+            cells = []
+            for value in values:
+                kwargs = {**extra, key: (value, value) if key.endswith("_range") else value}
+                result = evaluate(env_id(body, task), reference_policy, range(seed, seed + SWEEP_SEEDS), kwargs,
+                                  progress=False)
+                cells.append(f"{result['success_rate']:.0%}")
+            lines.append(f"| {body} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return lines
 
 
 def write_reference_report(out: Path = Path("reports/reference"), episodes: int = 10, seed: int = 0,
@@ -96,6 +126,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
             lines += [f"### `{eid}` — {m['scenario']} scenario ({outcome}{ttb})", "",
                       f"![{eid} image sequence]({m['strip']})", "", f"![{eid} response]({m['plot']})", "",
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
+    lines += _sweep_lines(seed)
     lines += [f"_Run on {platform.node() or 'unknown host'} ({platform.processor() or platform.machine()}), "
               f"{time.time() - started:.0f} s._", ""]
     (out / "README.md").write_text("\n".join(lines))

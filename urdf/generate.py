@@ -86,8 +86,10 @@ def _planar_root(root: str) -> str:
 def segment_link(body: BodyParameters, seg: Segment) -> str:
     """The URDF <link> of one segment: uniform rod inertia, rod visual and collision."""
     c, s = seg.axis
-    axial = 0.5 * seg.mass * ROD_RADIUS**2
-    inertia = max(seg.inertia, axial)  # a zero-length extension still needs a proper tensor
+    if seg.length == 0.0:  # the extension's foot: a point mass (a tiny tensor keeps PyBullet quiet)
+        inertia = axial = 1e-8
+    else:
+        inertia, axial = seg.inertia, 0.5 * seg.mass * ROD_RADIUS**2
     parts = _inertial(seg.mass, (seg.com * c, seg.com * s), inertia, axial, seg.angle)
     parts += _rod_geometry("visual", seg, seg.start, seg.end, ROD_RADIUS, "0.35 0.45 0.75 1")
     if seg.angle == 0.0:  # a foot: its pads, not its bar, meet the ground

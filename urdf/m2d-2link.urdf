@@ -81,7 +81,7 @@
     <inertial>
       <origin xyz="0 0 0"/>
       <mass value="0.05"/>
-      <inertia ixx="2.25e-05" ixy="0" ixz="0" iyy="2.25e-05" iyz="0" izz="2.25e-05"/>
+      <inertia ixx="1e-08" ixy="0" ixz="0" iyy="1e-08" iyz="0" izz="1e-08"/>
     </inertial>
   </link>
   <joint name="leg_extension" type="prismatic">
