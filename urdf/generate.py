@@ -20,6 +20,7 @@ from bipeds.urdf.parameters import BODIES, EXTENSION_RANGE, ROD_RADIUS, BodyPara
 
 URDF_DIR = Path(__file__).resolve().parent
 PITCH_AXIS = "0 -1 0"
+DRAW_RADIUS = 0.05  # m, radius of the drawn rods (drawing only)
 COLLISION_MARGIN = 0.12  # m kept free at a leg's distal end: a compliant pad sinks this deep on a hard landing
 
 
@@ -91,7 +92,7 @@ def segment_link(body: BodyParameters, seg: Segment) -> str:
     else:
         inertia, axial = seg.inertia, 0.5 * seg.mass * ROD_RADIUS**2
     parts = _inertial(seg.mass, (seg.com * c, seg.com * s), inertia, axial, seg.angle)
-    parts += _rod_geometry("visual", seg, seg.start, seg.end, ROD_RADIUS, "0.35 0.45 0.75 1")
+    parts += _rod_geometry("visual", seg, seg.start, seg.end, DRAW_RADIUS, "0.35 0.45 0.75 1")
     if seg.angle == 0.0:  # a foot: its pads, not its bar, meet the ground
         return _link(seg.name, parts)
     end = seg.end
