@@ -21,6 +21,7 @@ from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
                                      body_parameters)
 
+CAMERA_DISTANCE, CAMERA_HEIGHT = 5.5, 1.6  # m
 MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
 
 
@@ -206,11 +207,13 @@ class BipedEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to make()")
             return None
-        x, z = self._reading.com if self._reading is not None else (0.0, 1.0)
-        view = self._client.computeViewMatrixFromYawPitchRoll([float(x), 0.0, float(z)], 4.0, 0.0, -5.0, 0.0, 2)
+        # follow the body along x; a fixed height keeps drops and hops visible
+        x = float(self._reading.com[0]) if self._reading is not None else 0.0
+        target = [x, 0.0, CAMERA_HEIGHT + self.terrain.height(x)]
+        view = self._client.computeViewMatrixFromYawPitchRoll(target, CAMERA_DISTANCE, 0.0, -5.0, 0.0, 2)
         projection = self._client.computeProjectionMatrixFOV(60.0, self.width / self.height, 0.05, 50.0)
         if self.render_mode == "human":
-            self._client.resetDebugVisualizerCamera(4.0, 0.0, -5.0, [float(x), 0.0, float(z)])
+            self._client.resetDebugVisualizerCamera(CAMERA_DISTANCE, 0.0, -5.0, target)
             return None
         _, _, rgba, _, _ = self._client.getCameraImage(self.width, self.height, view, projection,
                                                        renderer=p.ER_TINY_RENDERER)

@@ -45,9 +45,11 @@ def response_plot(trajectory, link_names, joint_names, pad_names, title: str, pa
     return path
 
 
-def image_strip(frames, path: Path, count: int = 6) -> Path:
-    """``count`` evenly spaced frames side by side (an image sequence figure)."""
-    picks = np.linspace(0, len(frames) - 1, min(count, len(frames))).round().astype(int)
+def image_strip(frames, path: Path, count: int = 6, span: float = 0.4) -> Path:
+    """``count`` evenly spaced frames from the first ``span`` of the episode
+    (where landings happen), side by side: an image sequence figure."""
+    last = max(0, int(round(span * (len(frames) - 1))))
+    picks = np.linspace(0, last, min(count, last + 1)).round().astype(int)
     strip = np.concatenate([frames[k] for k in picks], axis=1)
     imageio.imwrite(path, strip)
     return Path(path)
