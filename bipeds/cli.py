@@ -90,10 +90,33 @@ def _run(args) -> None:
         print(path)
 
 
-def _report(args) -> None:
-    from bipeds.train.report import write_reference_report
+def _train(args) -> None:
+    import shlex
 
-    print(write_reference_report(Path(args.out), episodes=args.episodes, seed=args.seed, media=not args.no_media))
+    from bipeds.train.agents import ship
+    from bipeds.train.training import HYPERPARAMS, train
+
+    command = "bipeds " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    run_dir = train(args.env_id, seed=args.seed, run_dir=Path(args.out) if args.out else None,
+                    overrides=_env_kwargs(args.set), config_path=Path(args.config or HYPERPARAMS),
+                    resume=Path(args.resume) if args.resume else None, progress=not args.no_progress, command=command)
+    print(run_dir)
+    if args.ship:
+        print(ship(run_dir, args.env_id))
+
+
+def _report(args) -> None:
+    from bipeds.train.report import write_html, write_reference_report
+
+    out = Path(args.out)
+    pages = [write_reference_report(out / "reference", episodes=args.episodes, seed=args.seed, media=not args.no_media)]
+    if not args.reference_only:
+        from bipeds.train.comparison import write_comparison
+
+        pages.append(write_comparison(out / "comparison", episodes=args.ppo_episodes, media=not args.no_media))
+    for page in pages:
+        print(page)
+        print(write_html(page))
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -123,8 +146,21 @@ def main(argv: list[str] | None = None) -> None:
             cmd.add_argument("--out", default="runs/media", help="output folder")
             cmd.add_argument("--frame-every", type=int, default=6, help="control steps between frames")
 
-    report = sub.add_parser("report", help="write the reference-policy evaluation report")
-    report.add_argument("--out", default="reports/reference")
+    training = sub.add_parser("train", help="train PPO (stable-baselines3) on an id")
+    training.add_argument("env_id")
+    training.add_argument("--seed", type=int, default=0)
+    training.add_argument("--config", help="hyperparameter YAML keyed by id (default: bipeds/train/hyperparams.yaml)")
+    training.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="override hyperparameters")
+    training.add_argument("--out", help="run folder (default runs/<Id>-seed<S>)")
+    training.add_argument("--resume", help="checkpoint .zip to continue from (its vecnormalize.pkl beside it)")
+    training.add_argument("--ship", action="store_true", help="copy the trained agent into the shipped agents")
+    training.add_argument("--no-progress", action="store_true")
+    training.set_defaults(func=_train)
+
+    report = sub.add_parser("report", help="write the reference-policy report and the PPO comparison")
+    report.add_argument("--out", default="reports", help="writes OUT/reference and OUT/comparison")
+    report.add_argument("--ppo-episodes", type=int, default=20, help="held-out episodes per shipped agent")
+    report.add_argument("--reference-only", action="store_true", help="skip the PPO comparison")
     report.add_argument("--episodes", type=int, default=10, help="seeded episodes of each id's random scenario")
     report.add_argument("--seed", type=int, default=0, help="first seed")
     report.add_argument("--no-media", action="store_true", help="skip plots and GIFs")

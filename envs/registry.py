@@ -60,3 +60,10 @@ def make(body: str, task: str, **kwargs) -> gym.Env:
         raise ValueError(f"task must be one of {list(BODY_TASKS[body])} for body {body!r}, got {task!r}")
     register_all()
     return gym.make(env_id(body, task), **kwargs)
+
+
+def make_id(env_id: str, **kwargs) -> gym.Env:
+    """``gym.make(env_id)`` that registers the suite first (for subprocess workers)."""
+    register_all()
+    return gym.make(env_id, **kwargs)
+

@@ -46,8 +46,19 @@ def load_agent(path: str | Path) -> NormalisedAgent:
 
 
 def policy_factory(spec: str):
-    """``"reference"`` or the path of a saved agent -> ``factory(env) -> policy``."""
+    """``"reference"``, ``"ppo"`` (the shipped agent of the env's id) or the path
+    of a saved agent -> ``factory(env) -> policy``."""
     if spec == "reference":
         return reference_policy
+    if spec == "ppo":
+        from bipeds.train.agents import agent_dir, shipped_ids
+
+        def shipped(env):
+            env_id = env.spec.id
+            if env_id not in shipped_ids():
+                raise FileNotFoundError(f"--policy ppo: no shipped agent for {env_id}; shipped: {shipped_ids()}")
+            return load_agent(agent_dir(env_id) / "model.zip")
+
+        return shipped
     agent = load_agent(spec)
     return lambda env: agent

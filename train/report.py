@@ -78,6 +78,20 @@ def _sweep_lines(seed: int) -> list[str]:
     return lines
 
 
+def write_html(markdown_path: Path) -> Path:
+    """An HTML rendering of a generated Markdown page, beside it."""
+    import markdown
+
+    body = markdown.markdown(Path(markdown_path).read_text(), extensions=["tables", "fenced_code"])
+    html = ('<!doctype html><html><head><meta charset="utf-8"><title>bipeds report</title><style>'
+            "body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
+            "td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}</style></head><body>"
+            f"{body}</body></html>")
+    path = Path(markdown_path).with_suffix(".html")
+    path.write_text(html)
+    return path
+
+
 def write_reference_report(out: Path = Path("reports/reference"), episodes: int = 10, seed: int = 0,
                            media: bool = True) -> Path:
     """Evaluate the reference policy on every id and write ``out/README.md``."""

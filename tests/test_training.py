@@ -1,0 +1,65 @@
+"""PPO training: a smoke run that saves, loads and predicts; config handling."""
+
+import numpy as np
+import pytest
+import yaml
+
+from bipeds.train.evaluate import evaluate
+from bipeds.train.policies import load_agent
+from bipeds.train.training import load_config, train
+
+SMOKE = {"total_timesteps": 256, "n_steps": 128, "batch_size": 64, "n_epochs": 2, "eval_freq": 128,
+         "eval_episodes": 1, "checkpoint_freq": 128, "n_envs": 2}
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    return train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path_factory.mktemp("run"), overrides=SMOKE,
+                 progress=False, command="pytest smoke")
+
+
+def test_run_folder_holds_config_model_statistics_and_logs(run_dir):
+    names = {p.name for p in run_dir.iterdir()}
+    assert {"config.yaml", "model.zip", "vecnormalize.pkl", "learning_curve.csv", "evaluations.npz",
+            "checkpoints", "tb"} <= names
+    config = yaml.safe_load((run_dir / "config.yaml").read_text())
+    assert config["seed"] == 3 and config["hyperparameters"]["total_timesteps"] == 256
+    assert config["command"] == "pytest smoke"
+    assert len((run_dir / "learning_curve.csv").read_text().splitlines()) >= 2
+    assert any(p.suffix == ".zip" for p in (run_dir / "checkpoints").iterdir())
+
+
+def test_loaded_agent_predicts_like_the_saved_one(run_dir):
+    from stable_baselines3 import PPO
+
+    agent = load_agent(run_dir / "model.zip")
+    again = load_agent(run_dir / "model.zip")
+    obs = np.random.default_rng(0).normal(size=(5, 11)).astype(np.float32)
+    np.testing.assert_array_equal(agent.predict(obs)[0], again.predict(obs)[0])
+    raw = PPO.load(run_dir / "model.zip", device="cpu")
+    normalised = agent.normaliser.normalize_obs(obs)
+    np.testing.assert_array_equal(agent.predict(obs)[0], raw.predict(normalised, deterministic=True)[0])
+
+
+def test_harness_gives_identical_metrics_for_an_agent(run_dir):
+    agent = load_agent(run_dir / "model.zip")
+    first = evaluate("bipeds/M2D2Link-Balance-v0", lambda env: agent, [7, 8], progress=False)
+    second = evaluate("bipeds/M2D2Link-Balance-v0", lambda env: agent, [7, 8], progress=False)
+    assert first == second
+
+
+def test_resume_continues_from_a_checkpoint(run_dir, tmp_path):
+    checkpoint = sorted((run_dir / "checkpoints").glob("ppo_*_steps.zip"))[-1]
+    resumed = train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides={**SMOKE, "total_timesteps": 128},
+                    resume=checkpoint, progress=False)
+    assert (resumed / "model.zip").exists()
+    assert yaml.safe_load((resumed / "config.yaml").read_text())["resumed_from"] == str(checkpoint)
+
+
+def test_config_merges_default_and_rejects_unknown_keys():
+    config = load_config("bipeds/M2D3Link-Drop-v0", overrides={"learning_rate": 1e-3})
+    assert config["learning_rate"] == 1e-3 and config["n_envs"] == 2
+    with pytest.raises(ValueError, match="unknown hyperparameter"):
+        load_config("bipeds/M2D3Link-Drop-v0", overrides={"learning_rat": 1e-3})
+    with pytest.raises(ValueError, match="n_envs"):
+        load_config("bipeds/M2D3Link-Drop-v0", overrides={"n_envs": 0})

@@ -1,0 +1,127 @@
+"""PPO against the reference policy, side by side (part of ``bipeds report``).
+
+For every id with a shipped agent: both policies on the same held-out seeds
+(never used in training or its evaluations), the training budget behind the
+agent, its learning curves (return and success against environment steps and
+wall time) and the same response plots and image sequences as the reference
+report.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import gymnasium as gym
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import yaml  # noqa: E402
+from tqdm import tqdm  # noqa: E402
+
+from bipeds.baselines import reference_policy  # noqa: E402
+from bipeds.train.agents import agent_dir, shipped_ids  # noqa: E402
+from bipeds.train.evaluate import evaluate, run_episode, save  # noqa: E402
+from bipeds.train.plots import gif, image_strip, response_plot  # noqa: E402
+from bipeds.train.policies import policy_factory  # noqa: E402
+
+HELD_OUT_SEED = 1000  # first held-out seed: training used 0.., its evaluations 10000..
+
+
+def read_curve(path: Path) -> dict[str, list[float]]:
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {key: [float(r[key]) for r in rows] for key in rows[0]} if rows else {}
+
+
+def learning_curve_plot(curve: dict, reference_success: float, title: str, path: Path) -> Path:
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharey="row")
+    for column, x_key, x_label in ((0, "timesteps", "environment steps"), (1, "wall_time_s", "wall time [s]")):
+        axes[0, column].plot(curve[x_key], curve["return_mean"], marker="o")
+        axes[0, column].set_ylabel("evaluation return")
+        axes[1, column].plot(curve[x_key], curve["success_rate"], marker="o", label="PPO")
+        axes[1, column].axhline(reference_success, color="k", linestyle="--", label="reference policy")
+        axes[1, column].set_ylabel("success rate")
+        axes[1, column].set_xlabel(x_label)
+        axes[1, column].set_ylim(-0.05, 1.05)
+    axes[1, 0].legend(loc="lower right")
+    for ax in axes.ravel():
+        ax.grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def _fmt(mean, std, digits=2):
+    return "-" if mean is None else f"{mean:.{digits}f} ± {std:.{digits}f}"
+
+
+def _row(eid, name, result):
+    low, high = result["success_interval_95"]
+    return (f"| `{eid}` | {name} | {result['success_rate']:.0%} [{low:.0%}, {high:.0%}] | {result['falls']} | "
+            f"{_fmt(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
+            f"{_fmt(result['return_mean'], result['return_std'], 1)} | {_fmt(result['energy_mean'], result['energy_std'], 1)} |")
+
+
+def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20, media: bool = True) -> Path:
+    """Evaluate every shipped agent against the reference policy; writes ``out/README.md``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    seeds = list(range(HELD_OUT_SEED, HELD_OUT_SEED + episodes))
+    table, budget, sections = [], [], []
+    for eid in tqdm(shipped_ids(), desc="PPO vs reference"):
+        stem = eid.split("/")[-1]
+        reference = evaluate(eid, reference_policy, seeds, progress=False)
+        ppo = evaluate(eid, policy_factory("ppo"), seeds, progress=False)
+        save(reference, out / "data" / f"{stem}-reference.json")
+        save(ppo, out / "data" / f"{stem}-ppo.json")
+        table += [_row(eid, "reference", reference), _row(eid, "PPO", ppo)]
+        config = yaml.safe_load((agent_dir(eid) / "config.yaml").read_text())
+        curve = read_curve(agent_dir(eid) / "learning_curve.csv")
+        steps = config["hyperparameters"]["total_timesteps"]
+        wall = curve["wall_time_s"][-1] if curve else float("nan")
+        best = max(curve["success_rate"]) if curve else 0.0
+        budget.append(f"| `{eid}` | {steps:,} | {wall:.0f} | {config['seed']} | {best:.0%} | `{config['command']}` |")
+        section = [f"### `{eid}`", ""]
+        if curve:
+            plot = learning_curve_plot(curve, reference["success_rate"], f"{eid}: PPO learning curve",
+                                       out / f"{stem}-learning.png")
+            section += [f"![{eid} learning curve]({plot.name})", ""]
+        if media:
+            env = gym.make(eid, render_mode="rgb_array")
+            try:
+                base = env.unwrapped
+                metrics, trajectory = run_episode(env, policy_factory("ppo")(env), seeds[0], record=True,
+                                                  frame_every=6)
+                response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
+                              f"{eid} (seed {seeds[0]}): PPO", out / f"{stem}-ppo-response.png")
+                image_strip(trajectory.frames, out / f"{stem}-ppo-strip.png")
+                gif(trajectory.frames, out / f"{stem}-ppo.gif", fps=1.0 / (base.dt * 6))
+            finally:
+                env.close()
+            outcome = "balanced" if metrics.is_success else (metrics.termination_reason or "not balanced")
+            section += [f"PPO, seed {seeds[0]}: {outcome}.", "", f"![{eid} PPO image sequence]({stem}-ppo-strip.png)",
+                        "", f"![{eid} PPO response]({stem}-ppo-response.png)", "",
+                        f"Animation: [{stem}-ppo.gif]({stem}-ppo.gif)", ""]
+        sections += section
+    lines = [
+        "# PPO against the reference policy", "",
+        "Generated by `bipeds report` (bipeds.train.comparison); do not edit.  Both policies ran the same "
+        f"{episodes} held-out seeds ({seeds[0]}-{seeds[-1]}) of each id's default (random) scenario, "
+        "deterministically, through one harness (bipeds.train.evaluate).  Success = balanced and still at the "
+        "end; interval: 95 % Wilson score; energy = sum |torque x joint speed| dt.", "",
+        "| id | policy | success [95 % CI] | falls | time to balance [s] | return | energy [J] |",
+        "|---|---|---|---|---|---|---|", *table, "",
+        "## Training budget", "",
+        "| id | environment steps | wall time [s] | seed | best evaluation success | command |",
+        "|---|---|---|---|---|---|", *budget, "",
+        "## Learning curves and one held-out episode per agent", "", *sections,
+    ]
+    if not shipped_ids():
+        lines.insert(2, "No shipped agents yet: train one with `bipeds train <id> --ship`.\n")
+    path = out / "README.md"
+    path.write_text("\n".join(lines))
+    return path

@@ -1,0 +1,20 @@
+# PPO hyperparameters, keyed by environment id; `default` applies to every id
+# and an id's entry overrides it key by key.  Read with yaml.safe_load only.
+default:
+  n_envs: 2
+  vec_env: dummy            # dummy | subproc (dummy was faster on 2 cores)
+  normalize: true           # VecNormalize observations and rewards
+  total_timesteps: 300000
+  policy: MlpPolicy
+  net_arch: [64, 64]
+  learning_rate: 3.0e-4
+  n_steps: 1024
+  batch_size: 128
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  eval_freq: 20000          # environment steps between evaluations
+  eval_episodes: 10
+  checkpoint_freq: 100000

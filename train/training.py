@@ -1,0 +1,118 @@
+"""PPO training on any registered id (stable-baselines3), thin over a config.
+
+A run folder holds ``config.yaml`` (the resolved hyperparameters and the
+command), ``model.zip``, ``vecnormalize.pkl``, ``evaluations.npz`` and
+``learning_curve.csv`` (return and success against environment steps and wall
+time), ``checkpoints/`` and TensorBoard logs under ``tb/``.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import functools
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+from stable_baselines3.common.callbacks import BaseCallback
+
+HYPERPARAMS = Path(__file__).resolve().parent / "hyperparams.yaml"
+PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "clip_range", "ent_coef")
+
+
+def load_config(env_id: str, path: Path = HYPERPARAMS, overrides: dict | None = None) -> dict:
+    """``default`` merged with the id's own entry, then ``overrides`` (validated)."""
+    table = yaml.safe_load(Path(path).read_text())
+    if not isinstance(table, dict) or "default" not in table:
+        raise ValueError(f"{path}: a hyperparameter file needs a 'default' entry")
+    config = copy.deepcopy(table["default"])
+    config.update(table.get(env_id) or {})
+    for key, value in (overrides or {}).items():
+        if key not in config:
+            raise ValueError(f"unknown hyperparameter {key!r}; known: {sorted(config)}")
+        config[key] = value
+    if config["vec_env"] not in ("dummy", "subproc"):
+        raise ValueError(f"vec_env must be 'dummy' or 'subproc', got {config['vec_env']!r}")
+    for key in ("n_envs", "total_timesteps", "n_steps", "batch_size", "eval_freq", "eval_episodes"):
+        if not isinstance(config[key], int) or config[key] < 1:
+            raise ValueError(f"{key} must be a positive integer, got {config[key]!r}")
+    return config
+
+
+class LearningCurve(BaseCallback):
+    """Run after each evaluation: appends (steps, wall time, mean return,
+    success rate) to a CSV file."""
+
+    def __init__(self, path: Path, started: float):
+        super().__init__()
+        self.path, self.started = Path(path), started
+        if not self.path.exists():
+            with open(self.path, "w", newline="") as f:
+                csv.writer(f).writerow(["timesteps", "wall_time_s", "return_mean", "return_std", "success_rate"])
+
+    def _on_step(self) -> bool:
+        evaluation = self.parent
+        returns = evaluation.evaluations_results[-1]
+        successes = evaluation.evaluations_successes[-1] if evaluation.evaluations_successes else [np.nan]
+        with open(self.path, "a", newline="") as f:
+            csv.writer(f).writerow([evaluation.num_timesteps, round(time.time() - self.started, 2),
+                                    float(np.mean(returns)), float(np.std(returns)), float(np.mean(successes))])
+        return True
+
+
+def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: dict | None = None,
+          config_path: Path = HYPERPARAMS, resume: Path | None = None, progress: bool = True,
+          command: str = "") -> Path:
+    """Train PPO on ``env_id``; returns the run folder."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    from bipeds.envs.registry import make_id
+
+    torch.set_num_threads(1)  # 2 cores: more threads make SB3 far slower, not faster
+    config = load_config(env_id, config_path, overrides)
+    run_dir = Path(run_dir or Path("runs") / f"{env_id.split('/')[-1]}-seed{seed}")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(
+        {"env_id": env_id, "seed": seed, "command": command, "resumed_from": str(resume) if resume else None,
+         "hyperparameters": config}, sort_keys=False))
+
+    vec_cls = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
+    maker = functools.partial(make_id, env_id)  # picklable, registers the ids in subprocess workers
+    env = make_vec_env(maker, n_envs=config["n_envs"], seed=seed, vec_env_cls=vec_cls)
+    eval_env = make_vec_env(maker, n_envs=1, seed=seed + 10_000, vec_env_cls=DummyVecEnv)
+    if config["normalize"]:
+        stats = Path(resume).with_name("vecnormalize.pkl") if resume else None
+        if stats is not None and stats.exists():
+            env = VecNormalize.load(str(stats), env)
+        else:
+            env = VecNormalize(env, norm_obs=True, norm_reward=True, gamma=config["gamma"])
+        eval_env = VecNormalize(eval_env, norm_obs=True, norm_reward=False, training=False)
+
+    ppo_kwargs = {k: config[k] for k in PPO_KEYS}
+    if resume:
+        model = PPO.load(str(resume), env=env, device="cpu", tensorboard_log=str(run_dir / "tb"))
+    else:
+        model = PPO(config["policy"], env, seed=seed, device="cpu", verbose=0, tensorboard_log=str(run_dir / "tb"),
+                    policy_kwargs={"net_arch": list(config["net_arch"])}, **ppo_kwargs)
+
+    started = time.time()
+    every = max(1, config["eval_freq"] // config["n_envs"])
+    evaluation = EvalCallback(eval_env, n_eval_episodes=config["eval_episodes"], eval_freq=every,
+                              log_path=str(run_dir), best_model_save_path=str(run_dir / "best"), deterministic=True,
+                              verbose=0, callback_after_eval=LearningCurve(run_dir / "learning_curve.csv", started))
+    checkpoints = CheckpointCallback(max(1, config["checkpoint_freq"] // config["n_envs"]),
+                                     str(run_dir / "checkpoints"), name_prefix="ppo", save_vecnormalize=True)
+    model.learn(total_timesteps=config["total_timesteps"], callback=CallbackList([evaluation, checkpoints]),
+                progress_bar=progress, reset_num_timesteps=resume is None, tb_log_name="ppo")
+    model.save(run_dir / "model.zip")
+    if config["normalize"]:
+        env.save(str(run_dir / "vecnormalize.pkl"))
+    env.close()
+    eval_env.close()
+    return run_dir
