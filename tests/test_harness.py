@@ -58,3 +58,18 @@ def test_cli_run_writes_plots_and_gif(tmp_path):
     names = {p.name for p in tmp_path.iterdir()}
     assert names == {"M2D2Link-Balance-v0-response.png", "M2D2Link-Balance-v0-strip.png", "M2D2Link-Balance-v0.gif"}
     assert np.all([p.stat().st_size > 1000 for p in tmp_path.iterdir()])
+
+
+def test_cli_evaluates_a_shipped_agent(tmp_path):
+    from bipeds.train.agents import shipped_ids
+
+    assert "bipeds/M2D2Link-Balance-v0" in shipped_ids()
+    out = tmp_path / "ppo.json"
+    result = run_cli("eval", "bipeds/M2D2Link-Balance-v0", "--policy", "ppo", "--episodes", "2", "--seed", "1000",
+                     "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    data = json.loads(out.read_text())
+    assert data["policy"] == "ppo" and len(data["episodes"]) == 2
+    assert {"seed", "is_success", "return", "length"} <= set(data["episodes"][0])
+    missing = run_cli("eval", "bipeds/M2D3Link-Incline-v0", "--policy", "ppo", "--episodes", "1")
+    assert missing.returncode == 2 and "no shipped agent" in missing.stderr

@@ -46,6 +46,7 @@ class EpisodeMetrics:
     final_posture_error: float  # rad: body link's distance from upright at the end
     distance: float  # m the centre of mass moved along x
     mean_speed: float  # m/s
+    speed_error: float | None  # m/s from the task's commanded speed (walk-type tasks only)
     energy: float  # J: sum |torque * joint rate| dt
     cost_of_transport: float | None  # energy / (m g distance)
     peak_torque: float  # N m
@@ -89,6 +90,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
             if frame_every and (length - 1) % frame_every == 0:
                 trajectory.frames.append(env.render())
     duration = length * base.dt
+    target_speed = getattr(base.task, "target_speed", None)
     distance = float(info["com"][0]) - x0
     weight = base.body.total_mass * 9.81
     metrics = EpisodeMetrics(
@@ -96,7 +98,9 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
         termination_reason=info.get("termination_reason"), length=length, duration=duration,
         time_to_balance=balanced_since if info["is_success"] else None,
         final_posture_error=float(abs(info["link_angles"][0] - math.pi / 2)),
-        distance=distance, mean_speed=distance / duration if duration else 0.0, energy=energy,
+        distance=distance, mean_speed=distance / duration if duration else 0.0,
+        speed_error=None if target_speed is None else abs(distance / duration - target_speed),
+        energy=energy,
         cost_of_transport=energy / (weight * abs(distance)) if abs(distance) > 0.05 else None,
         peak_torque=peak, reward=total,
     )

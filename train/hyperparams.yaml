@@ -4,14 +4,15 @@ default:
   n_envs: 2
   vec_env: dummy            # dummy | subproc (dummy was faster on 2 cores)
   normalize: true           # VecNormalize observations and rewards
-  total_timesteps: 300000
+  total_timesteps: 400000
   policy: MlpPolicy
   net_arch: [64, 64]
+  log_std_init: -1.5        # exploration std 0.22 of full torque: std 1 (SB3's default) is 250 N m of noise
   learning_rate: 3.0e-4
   n_steps: 1024
   batch_size: 128
   n_epochs: 10
-  gamma: 0.99
+  gamma: 0.995              # a 200-step (1.7 s) horizon at the 120 Hz control rate
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0

@@ -99,7 +99,8 @@ def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: di
         model = PPO.load(str(resume), env=env, device="cpu", tensorboard_log=str(run_dir / "tb"))
     else:
         model = PPO(config["policy"], env, seed=seed, device="cpu", verbose=0, tensorboard_log=str(run_dir / "tb"),
-                    policy_kwargs={"net_arch": list(config["net_arch"])}, **ppo_kwargs)
+                    policy_kwargs={"net_arch": list(config["net_arch"]), "log_std_init": config["log_std_init"]},
+                    **ppo_kwargs)
 
     started = time.time()
     every = max(1, config["eval_freq"] // config["n_envs"])
