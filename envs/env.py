@@ -49,7 +49,8 @@ class BipedEnv(gym.Env):
     non-finite state or a joint faster than ``MAX_RATE``); ``info`` then holds
     ``termination_reason``.  ``truncated`` is the registered time limit only.
 
-    **Info**: ``is_success`` (balanced and still now, see
+    **Info**: ``balanced`` (balanced and still now) and ``is_success``
+    (balanced without a break for ``posture.SETTLE_TIME``; see
     :mod:`bipeds.envs.posture`), ``reward_<term>`` (summing to the reward),
     ``time``, ``com`` / ``com_velocity`` (x, z), ``link_angles`` /
     ``link_rates`` (thesis convention, ``link_names`` order), ``pad_forces``
@@ -122,6 +123,7 @@ class BipedEnv(gym.Env):
         self._set_motors = functools.partial(p.setJointMotorControlArray, physicsClientId=client._client)
         self._step_simulation = functools.partial(p.stepSimulation, physicsClientId=client._client)
         self._reading = None
+        self._balanced_steps = 0
         self.time = 0.0
 
     # -- construction helpers -------------------------------------------------
@@ -158,6 +160,7 @@ class BipedEnv(gym.Env):
         self.body.set_state(q, qd)
         self._client.performCollisionDetection()
         self.time = 0.0
+        self._balanced_steps = 0
         self._torques[:] = 0.0
         self._reading = self.body.read(self.ground)
         return self._observation(), self._info(self._reading, posture.assess(self._reading),
@@ -198,6 +201,7 @@ class BipedEnv(gym.Env):
         info = self._info(reading, state, weighted)
         if reason is not None:
             info["termination_reason"] = reason
+            info["is_success"] = False
         observation = self._observation() if state is not None else np.zeros(self.observation_space.shape, np.float32)
         if self.render_mode == "human":
             self.render()
@@ -244,9 +248,12 @@ class BipedEnv(gym.Env):
 
     def _info(self, reading, state, weighted: dict[str, float]) -> dict:
         info = {f"reward_{k}": v for k, v in weighted.items()}
+        balanced = state is not None and state.balanced
+        self._balanced_steps = self._balanced_steps + 1 if balanced else 0
         info.update(
             time=self.time,
-            is_success=state is not None and state.balanced,
+            balanced=balanced,
+            is_success=self._balanced_steps * self.dt >= posture.SETTLE_TIME - 1e-9,
             com=reading.com, com_velocity=reading.com_velocity,
             link_angles=reading.link_angles, link_rates=reading.link_rates,
             pad_forces=reading.pad_forces, pad_contact=reading.pad_contact,

@@ -1,7 +1,9 @@
 """The balanced posture: the one definition of success and falling.
 
 Drop, balance and incline all succeed when, at the end of the episode, the
-body is *balanced and still*: a pad on the ground, the body link within
+body has been *balanced and still* for the last ``SETTLE_TIME`` seconds
+without a break (so a foot that chatters on and off the ground, or a body
+that swings through upright, does not count): a pad on the ground, the body link within
 ``UPRIGHT_TOLERANCE`` of upright (pi/2, thesis convention), the centre of mass
 within ``CG_TOLERANCE`` horizontally of the support (the contacting pads'
 span, 3.3.1), and the centre of mass and body link nearly at rest.  A body
@@ -21,6 +23,7 @@ CG_TOLERANCE = 0.05  # m
 SPEED_TOLERANCE = 0.10  # m/s, centre-of-mass speed
 RATE_TOLERANCE = 0.30  # rad/s, body-link angular rate
 FALL_ANGLE = 1.0  # rad from upright
+SETTLE_TIME = 0.25  # s the posture must hold before it counts as success
 
 
 @dataclass(frozen=True, slots=True)

@@ -42,7 +42,7 @@ class EpisodeMetrics:
     termination_reason: str | None
     length: int
     duration: float
-    time_to_balance: float | None  # s: from then on the body stayed balanced
+    time_to_balance: float | None  # s: the final uninterrupted balanced stretch began then
     final_posture_error: float  # rad: body link's distance from upright at the end
     distance: float  # m the centre of mass moved along x
     mean_speed: float  # m/s
@@ -64,7 +64,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
     state, start = None, np.ones(1, dtype=bool)
     trajectory = Trajectory()
     total, energy, peak, length = 0.0, 0.0, 0.0, 0
-    balanced_since = 0.0 if info["is_success"] else None
+    balanced_since = 0.0 if info["balanced"] else None
     x0 = float(info["com"][0])
     terminated = truncated = False
     while not (terminated or truncated):
@@ -76,7 +76,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
         rates = np.asarray(obs[n:2 * n], dtype=float)[torque_columns]
         energy += float(np.sum(np.abs(info["torques"] * rates))) * base.dt
         peak = max(peak, float(np.max(np.abs(info["torques"]))) if len(info["torques"]) else 0.0)
-        if info["is_success"]:
+        if info["balanced"]:
             balanced_since = info["time"] if balanced_since is None else balanced_since
         else:
             balanced_since = None
