@@ -1,8 +1,9 @@
 """The monopeds' reference policy: landing foot placement, then LQR balance (6.1).
 
 In flight the leg is servoed (PD) so the foot meets the ground where the
-foot-placement solve of 5.6.2 says the landing ends balanced, with the knee
-straight and the foot level; once a pad touches, the pinned-foot LQR of 5.8
+foot-placement solve of 5.6.2 says the landing ends balanced, the body link
+as near upright as the conserved angular momentum allows and the foot level;
+once a pad touches, the pinned-foot LQR of 5.8
 (:mod:`bipeds.baselines.lqr`) balances the body.  The policy is model-based
 (it knows the body's parameter table) but senses only through the
 observation: joint positions, velocities and pad contact flags.
@@ -23,9 +24,11 @@ from bipeds.urdf.parameters import GRAVITY, BodyParameters
 
 FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos
 FLIGHT_DAMPING = 0.8  # damping ratio of the flight-phase PD servos
+# the touchdown pose trades, in least squares: missing the 5.6.2 foot position
+# (per m), the body link's predicted tilt at touchdown (per rad) and knee bend (per rad)
 MISS_WEIGHT = 10.0
 KNEE_WEIGHT = 0.5
-HIP_REACH = 1.2  # rad, the largest hip angle the landing servo asks for
+HIP_REACH = 1.2  # rad, the largest hip (and knee) angle the landing servo asks for
 AIRBORNE_TIME = 0.15  # s without pad contact before a landed body counts as airborne again
 
 
@@ -52,7 +55,7 @@ class MonopedReference:
         self.pin_link, self.pin_along = pin_point(params)
         self.foot_links = tuple(s.name for s in params.segments if s.parent is not None and s.angle == 0.0)
         self._joint_child = {s.joint: s.name for s in params.segments if s.joint}
-        self._straight_joints = [self.joint_names.index(s.joint) for s in params.segments
+        self._knee_joints = [self.joint_names.index(s.joint) for s in params.segments
                                  if s.kind == "revolute" and s.joint not in (None, "hip") and s.name not in self.foot_links]
         self._servo_gains = {j: self._pd_gains(j) for j in self.torque_joint_names}
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
@@ -123,8 +126,10 @@ class MonopedReference:
         return torques
 
     def touchdown_pose(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """Joint vector to land in: straight knee, hip chosen so the foot meets
-        the ground ``l_cg sin(theta)`` ahead of the CG (eqs 5.7-5.19).
+        """Joint vector to land in: hip (and knee) angles that put the foot
+        ``l_cg sin(theta)`` ahead of the CG at touchdown (eqs 5.7-5.19) with
+        the body link near upright and the knee near straight (the weights
+        above, solved by Gauss-Newton).
 
         The body link cannot be held in flight: it turns so as to keep the
         angular momentum about the CG, so its pitch at touchdown is predicted
@@ -143,7 +148,7 @@ class MonopedReference:
         pitch, hip = self.joint_names.index("root_pitch"), self.joint_names.index("hip")
         drift = momentum @ qd / momentum[pitch] * t_touchdown
 
-        knees = self._straight_joints
+        knees = self._knee_joints
 
         def pose(angles: np.ndarray) -> np.ndarray:
             target = q.copy()
