@@ -63,3 +63,13 @@ def test_config_merges_default_and_rejects_unknown_keys():
         load_config("bipeds/M2D3Link-Drop-v0", overrides={"learning_rat": 1e-3})
     with pytest.raises(ValueError, match="n_envs"):
         load_config("bipeds/M2D3Link-Drop-v0", overrides={"n_envs": 0})
+
+
+def test_ship_copies_the_best_evaluated_agent(run_dir, tmp_path):
+    from bipeds.train.agents import ship
+
+    target = ship(run_dir, "bipeds/M2D2Link-Balance-v0", agents=tmp_path)
+    assert {p.name for p in target.iterdir()} == {"model.zip", "vecnormalize.pkl", "config.yaml", "learning_curve.csv"}
+    config = yaml.safe_load((target / "config.yaml").read_text())
+    assert config["command"] == "pytest smoke" and config["shipped"]["timesteps"] in (128, 256)
+    assert (target / "model.zip").read_bytes() == (run_dir / "best" / "model.zip").read_bytes()

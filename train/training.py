@@ -1,7 +1,8 @@
 """PPO training on any registered id (stable-baselines3), thin over a config.
 
 A run folder holds ``config.yaml`` (the resolved hyperparameters and the
-command), ``model.zip``, ``vecnormalize.pkl``, ``evaluations.npz`` and
+command), the final ``model.zip`` and ``vecnormalize.pkl``, ``best/`` (the
+agent that evaluated best, with its statistics), ``evaluations.npz`` and
 ``learning_curve.csv`` (return and success against environment steps and wall
 time), ``checkpoints/`` and TensorBoard logs under ``tb/``.
 """
@@ -43,11 +44,14 @@ def load_config(env_id: str, path: Path = HYPERPARAMS, overrides: dict | None = 
 
 class LearningCurve(BaseCallback):
     """Run after each evaluation: appends (steps, wall time, mean return,
-    success rate) to a CSV file."""
+    success rate) to ``learning_curve.csv`` and keeps the best agent so far
+    (success first, then return, on the evaluation seeds) with its
+    normalisation statistics in ``best/``."""
 
-    def __init__(self, path: Path, started: float):
+    def __init__(self, run_dir: Path, started: float):
         super().__init__()
-        self.path, self.started = Path(path), started
+        self.path, self.best_dir, self.started = Path(run_dir) / "learning_curve.csv", Path(run_dir) / "best", started
+        self.best = (-1.0, -np.inf)
         if not self.path.exists():
             with open(self.path, "w", newline="") as f:
                 csv.writer(f).writerow(["timesteps", "wall_time_s", "return_mean", "return_std", "success_rate"])
@@ -56,9 +60,18 @@ class LearningCurve(BaseCallback):
         evaluation = self.parent
         returns = evaluation.evaluations_results[-1]
         successes = evaluation.evaluations_successes[-1] if evaluation.evaluations_successes else [np.nan]
+        score = (float(np.mean(successes)), float(np.mean(returns)))
         with open(self.path, "a", newline="") as f:
             csv.writer(f).writerow([evaluation.num_timesteps, round(time.time() - self.started, 2),
-                                    float(np.mean(returns)), float(np.std(returns)), float(np.mean(successes))])
+                                    score[1], float(np.std(returns)), score[0]])
+        if score > self.best:
+            self.best = score
+            self.best_dir.mkdir(exist_ok=True)
+            self.model.save(self.best_dir / "model.zip")
+            if self.model.get_vec_normalize_env() is not None:
+                self.model.get_vec_normalize_env().save(str(self.best_dir / "vecnormalize.pkl"))
+            (self.best_dir / "selection.yaml").write_text(yaml.safe_dump(
+                {"timesteps": int(evaluation.num_timesteps), "success_rate": score[0], "return_mean": score[1]}))
         return True
 
 
@@ -105,8 +118,8 @@ def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: di
     started = time.time()
     every = max(1, config["eval_freq"] // config["n_envs"])
     evaluation = EvalCallback(eval_env, n_eval_episodes=config["eval_episodes"], eval_freq=every,
-                              log_path=str(run_dir), best_model_save_path=str(run_dir / "best"), deterministic=True,
-                              verbose=0, callback_after_eval=LearningCurve(run_dir / "learning_curve.csv", started))
+                              log_path=str(run_dir), deterministic=True, verbose=0,
+                              callback_after_eval=LearningCurve(run_dir, started))
     checkpoints = CheckpointCallback(max(1, config["checkpoint_freq"] // config["n_envs"]),
                                      str(run_dir / "checkpoints"), name_prefix="ppo", save_vecnormalize=True)
     model.learn(total_timesteps=config["total_timesteps"], callback=CallbackList([evaluation, checkpoints]),
