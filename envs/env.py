@@ -16,7 +16,7 @@ from pybullet_utils import bullet_client
 from bipeds.envs import posture
 from bipeds.envs.body import Body
 from bipeds.envs.tasks import REWARD_WEIGHTS, TASKS, reward_terms
-from bipeds.envs.terrain import Terrain, _range
+from bipeds.envs.terrain import Terrain, checked_range
 from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
                                      body_parameters)
@@ -79,7 +79,7 @@ class BipedEnv(gym.Env):
             raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
             raise ValueError(f"frame_skip must be an integer in [1, 100], got {frame_skip!r}")
-        physics_dt = _range("physics_dt", physics_dt, 1e-4, 0.02)[0]
+        physics_dt = checked_range("physics_dt", physics_dt, 1e-4, 0.02)[0]
         for name, value in (("width", width), ("height", height)):
             if isinstance(value, bool) or not isinstance(value, int) or not 16 <= value <= 4096:
                 raise ValueError(f"{name} must be an integer in [16, 4096], got {value!r}")

@@ -27,7 +27,7 @@ import numpy as np
 from bipeds.envs import posture
 from bipeds.envs.rewards import tolerance
 from bipeds.envs.scenarios import THESIS_DROPS
-from bipeds.envs.terrain import _range
+from bipeds.envs.terrain import checked_range
 
 REWARD_WEIGHTS = {"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15}
 PUSH_DURATION = 0.1  # s over which a push impulse is spread
@@ -57,7 +57,7 @@ class Task:
         if scenario not in self.scenarios:
             raise ValueError(f"scenario must be one of {list(self.scenarios)} for task {self.name!r}, got {scenario!r}")
         self.scenario = scenario
-        self.reset_noise_scale = _range("reset_noise_scale", reset_noise_scale, 0.0, 0.5)[0]
+        self.reset_noise_scale = checked_range("reset_noise_scale", reset_noise_scale, 0.0, 0.5)[0]
         self.push_force = 0.0
         self.push_window = (math.inf, math.inf)
 
@@ -87,9 +87,9 @@ class Drop(Task):
     def __init__(self, scenario: str = "random", drop_height=(0.05, 0.5), vx_range=(-1.0, 1.0),
                  vz_range=(-1.0, 2.0), reset_noise_scale: float = 0.1):
         super().__init__(scenario, reset_noise_scale)
-        self.drop_height = _range("drop_height", drop_height, 0.0, 3.0)
-        self.vx_range = _range("vx_range", vx_range, -3.0, 3.0)
-        self.vz_range = _range("vz_range", vz_range, -5.0, 6.0)
+        self.drop_height = checked_range("drop_height", drop_height, 0.0, 3.0)
+        self.vx_range = checked_range("vx_range", vx_range, -3.0, 3.0)
+        self.vz_range = checked_range("vz_range", vz_range, -5.0, 6.0)
 
     def initial_state(self, body, terrain, rng):
         thesis = THESIS_DROPS[body.params.key]
@@ -124,8 +124,8 @@ class Balance(Task):
     def __init__(self, scenario: str = "random", push_impulse=(0.1, 0.4), push_time=(1.0, 2.0),
                  reset_noise_scale: float = 0.01):
         super().__init__(scenario, reset_noise_scale)
-        self.push_impulse = _range("push_impulse", push_impulse, 0.0, 20.0)
-        self.push_time = _range("push_time", push_time, 0.0, self.duration)
+        self.push_impulse = checked_range("push_impulse", push_impulse, 0.0, 20.0)
+        self.push_time = checked_range("push_time", push_time, 0.0, self.duration)
 
     def initial_state(self, body, terrain, rng):
         q = body.joint_vector(0.0, 3.0, {})

@@ -18,7 +18,7 @@ MU_RANGE = (0.0, 5.0)
 HALF_LENGTH, HALF_WIDTH, HALF_DEPTH = 60.0, 4.0, 0.5
 
 
-def _range(name: str, value, low: float, high: float) -> tuple[float, float]:
+def checked_range(name: str, value, low: float, high: float) -> tuple[float, float]:
     """Validate a number or (low, high) pair inside [low, high]."""
     pair = tuple(value) if isinstance(value, (tuple, list)) else (value, value)
     if len(pair) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair):
@@ -39,8 +39,8 @@ class Terrain:
     """
 
     def __init__(self, slope_deg=0.0, mu=1.0):
-        self.slope_range = _range("slope_deg", slope_deg, -MAX_SLOPE_DEG, MAX_SLOPE_DEG)
-        self.mu_range = _range("mu", mu, *MU_RANGE)
+        self.slope_range = checked_range("slope_deg", slope_deg, -MAX_SLOPE_DEG, MAX_SLOPE_DEG)
+        self.mu_range = checked_range("mu", mu, *MU_RANGE)
         self.slope = math.radians(self.slope_range[0])
         self.mu = self.mu_range[0]
         self.id = None
