@@ -1,8 +1,10 @@
 """Shipped PPO agents: one folder per id, made by ``bipeds train <id> --ship``.
 
 Each folder holds ``model.zip``, ``vecnormalize.pkl`` (when trained
-normalised), ``config.yaml`` (hyperparameters, seed and the exact command) and
-``learning_curve.csv``.
+normalised), ``config.yaml`` (hyperparameters, seed, the exact command and
+which evaluation selected the agent) and ``learning_curve.csv``.  The agent
+shipped is the one that evaluated best during training (success, then
+return, on the training-time evaluation seeds), not necessarily the last.
 """
 
 from __future__ import annotations
@@ -10,8 +12,9 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+import yaml
+
 AGENTS_DIR = Path(__file__).resolve().parent
-SHIPPED_FILES = ("model.zip", "vecnormalize.pkl", "config.yaml", "learning_curve.csv")
 
 
 def agent_dir(env_id: str) -> Path:
@@ -24,11 +27,17 @@ def shipped_ids() -> list[str]:
     return sorted(f"bipeds/{p.name}" for p in AGENTS_DIR.iterdir() if (p / "model.zip").exists())
 
 
-def ship(run_dir: Path, env_id: str) -> Path:
-    """Copy a finished run's agent into the shipped agents."""
-    target = agent_dir(env_id)
+def ship(run_dir: Path, env_id: str, agents: Path = AGENTS_DIR) -> Path:
+    """Copy a finished run's best agent (else its final one) into the shipped agents."""
+    run_dir, target = Path(run_dir), Path(agents) / env_id.split("/")[-1]
+    source = run_dir / "best" if (run_dir / "best" / "model.zip").exists() else run_dir
     target.mkdir(parents=True, exist_ok=True)
-    for name in SHIPPED_FILES:
-        if (Path(run_dir) / name).exists():
-            shutil.copy2(Path(run_dir) / name, target / name)
+    for name in ("model.zip", "vecnormalize.pkl"):
+        if (source / name).exists():
+            shutil.copy2(source / name, target / name)
+    shutil.copy2(run_dir / "learning_curve.csv", target / "learning_curve.csv")
+    config = yaml.safe_load((run_dir / "config.yaml").read_text())
+    selection = source / "selection.yaml"
+    config["shipped"] = yaml.safe_load(selection.read_text()) if selection.exists() else "final model"
+    (target / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     return target
