@@ -82,9 +82,12 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
         config = yaml.safe_load((agent_dir(eid) / "config.yaml").read_text())
         curve = read_curve(agent_dir(eid) / "learning_curve.csv")
         steps = config["hyperparameters"]["total_timesteps"]
-        wall = curve["wall_time_s"][-1] if curve else float("nan")
-        best = max(curve["success_rate"]) if curve else 0.0
-        budget.append(f"| `{eid}` | {steps:,} | {wall:.0f} | {config['seed']} | {best:.0%} | `{config['command']}` |")
+        shipped = config.get("shipped")
+        at = shipped["timesteps"] if isinstance(shipped, dict) else steps
+        wall = next((w for t, w in zip(curve["timesteps"], curve["wall_time_s"]) if t >= at), float("nan"))
+        success = shipped["success_rate"] if isinstance(shipped, dict) else float("nan")
+        budget.append(f"| `{eid}` | {steps:,} | {at:,} | {wall:.0f} | {success:.0%} | {config['seed']} | "
+                      f"`{config['command']}` |")
         section = [f"### `{eid}`", ""]
         if curve:
             plot = learning_curve_plot(curve, reference["success_rate"], f"{eid}: PPO learning curve",
@@ -116,8 +119,10 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
         "| id | policy | success [95 % CI] | falls | time to balance [s] | return | energy [J] |",
         "|---|---|---|---|---|---|---|", *table, "",
         "## Training budget", "",
-        "| id | environment steps | wall time [s] | seed | best evaluation success | command |",
-        "|---|---|---|---|---|---|", *budget, "",
+        "The agent shipped is the one that evaluated best during training (10 episodes on the training-time "
+        "evaluation seeds), not necessarily the last.", "",
+        "| id | steps trained | shipped agent at step | wall time to it [s] | its evaluation success | seed | "
+        "command |", "|---|---|---|---|---|---|---|", *budget, "",
         "## Learning curves and one held-out episode per agent", "", *sections,
     ]
     if not shipped_ids():
