@@ -62,28 +62,13 @@ def _eval(args) -> None:
 
 
 def _run(args) -> None:
-    import gymnasium as gym
-
-    from bipeds.train.evaluate import run_episode
-    from bipeds.train.plots import gif, image_strip, response_plot
+    from bipeds.train.plots import episode_media
     from bipeds.train.policies import policy_factory
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    env = gym.make(args.env_id, render_mode="rgb_array", **_env_kwargs(args.env_kwargs))
-    try:
-        base = env.unwrapped
-        metrics, trajectory = run_episode(env, policy_factory(args.policy)(env), args.seed, record=True,
-                                          frame_every=args.frame_every)
-        stem = args.env_id.split("/")[-1]
-        paths = [
-            response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
-                          f"{args.env_id} seed {args.seed}, policy {args.policy}", out / f"{stem}-response.png"),
-            image_strip(trajectory.frames, out / f"{stem}-strip.png"),
-            gif(trajectory.frames, out / f"{stem}.gif", fps=1.0 / (base.dt * args.frame_every)),
-        ]
-    finally:
-        env.close()
+    stem = args.env_id.split("/")[-1]
+    metrics, paths = episode_media(args.env_id, policy_factory(args.policy), args.seed, Path(args.out), stem,
+                                   f"{args.env_id} seed {args.seed}, policy {args.policy}",
+                                   _env_kwargs(args.env_kwargs), args.frame_every)
     print(f"success={metrics.is_success} return={metrics.reward:.1f} length={metrics.length}"
           + (f" ({metrics.termination_reason})" if metrics.termination_reason else ""))
     for path in paths:

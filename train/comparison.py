@@ -12,7 +12,6 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-import gymnasium as gym
 import matplotlib
 
 matplotlib.use("Agg")
@@ -22,9 +21,10 @@ from tqdm import tqdm  # noqa: E402
 
 from bipeds.baselines import reference_policy  # noqa: E402
 from bipeds.train.agents import agent_dir, shipped_ids  # noqa: E402
-from bipeds.train.evaluate import evaluate, run_episode, save  # noqa: E402
-from bipeds.train.plots import gif, image_strip, response_plot  # noqa: E402
+from bipeds.train.evaluate import evaluate, save  # noqa: E402
+from bipeds.train.plots import episode_media  # noqa: E402
 from bipeds.train.policies import policy_factory  # noqa: E402
+from bipeds.train.report import mean_std  # noqa: E402
 
 HELD_OUT_SEED = 1000  # first held-out seed: training used 0.., its evaluations 10000..
 
@@ -55,15 +55,11 @@ def learning_curve_plot(curve: dict, reference_success: float, title: str, path:
     return path
 
 
-def _fmt(mean, std, digits=2):
-    return "-" if mean is None else f"{mean:.{digits}f} ± {std:.{digits}f}"
-
-
 def _row(eid, name, result):
     low, high = result["success_interval_95"]
     return (f"| `{eid}` | {name} | {result['success_rate']:.0%} [{low:.0%}, {high:.0%}] | {result['falls']} | "
-            f"{_fmt(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
-            f"{_fmt(result['return_mean'], result['return_std'], 1)} | {_fmt(result['energy_mean'], result['energy_std'], 1)} |")
+            f"{mean_std(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
+            f"{mean_std(result['return_mean'], result['return_std'], 1)} | {mean_std(result['energy_mean'], result['energy_std'], 1)} |")
 
 
 def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20, media: bool = True) -> Path:
@@ -94,17 +90,8 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
                                        out / f"{stem}-learning.png")
             section += [f"![{eid} learning curve]({plot.name})", ""]
         if media:
-            env = gym.make(eid, render_mode="rgb_array")
-            try:
-                base = env.unwrapped
-                metrics, trajectory = run_episode(env, policy_factory("ppo")(env), seeds[0], record=True,
-                                                  frame_every=6)
-                response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
-                              f"{eid} (seed {seeds[0]}): PPO", out / f"{stem}-ppo-response.png")
-                image_strip(trajectory.frames, out / f"{stem}-ppo-strip.png")
-                gif(trajectory.frames, out / f"{stem}-ppo.gif", fps=1.0 / (base.dt * 6))
-            finally:
-                env.close()
+            metrics, _ = episode_media(eid, policy_factory("ppo"), seeds[0], out, f"{stem}-ppo",
+                                       f"{eid} (seed {seeds[0]}): PPO")
             outcome = "balanced" if metrics.is_success else (metrics.termination_reason or "not balanced")
             section += [f"PPO, seed {seeds[0]}: {outcome}.", "", f"![{eid} PPO image sequence]({stem}-ppo-strip.png)",
                         "", f"![{eid} PPO response]({stem}-ppo-response.png)", "",

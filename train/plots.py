@@ -59,3 +59,32 @@ def gif(frames, path: Path, fps: float) -> Path:
     """An animated GIF of the frames."""
     imageio.mimsave(path, frames, duration=1.0 / fps, loop=0)
     return Path(path)
+
+
+def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str, title: str,
+                  env_kwargs: dict | None = None, frame_every: int = 6):
+    """Run one recorded episode and write ``<prefix>-response.png``,
+    ``<prefix>-strip.png`` and ``<prefix>.gif`` into ``out``.
+
+    Returns the episode's metrics and the three paths.
+    """
+    import gymnasium as gym
+
+    from bipeds.train.evaluate import run_episode
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    env = gym.make(env_id, render_mode="rgb_array", **(env_kwargs or {}))
+    try:
+        base = env.unwrapped
+        metrics, trajectory = run_episode(env, policy_factory(env), seed, record=True, frame_every=frame_every)
+        paths = (
+            response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names, title,
+                          out / f"{prefix}-response.png"),
+            image_strip(trajectory.frames, out / f"{prefix}-strip.png"),
+            gif(trajectory.frames, out / f"{prefix}.gif", fps=1.0 / (base.dt * frame_every)),
+        )
+    finally:
+        env.close()
+    return metrics, paths
+

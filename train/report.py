@@ -14,14 +14,13 @@ import platform
 import time
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 from tqdm import tqdm
 
 from bipeds.baselines import balance_gains, reference_policy
 from bipeds.envs.registry import BODY_TASKS, env_id
-from bipeds.train.evaluate import evaluate, run_episode, save
-from bipeds.train.plots import gif, image_strip, response_plot
+from bipeds.train.evaluate import evaluate, save
+from bipeds.train.plots import episode_media
 from bipeds.urdf.parameters import body_parameters
 
 NAMED_SCENARIOS = {"drop": ("thesis", "still"), "incline": ("thesis", "still"), "balance": ("still",)}
@@ -37,22 +36,16 @@ SWEEPS = {
 }
 
 
-def _fmt(mean, std, digits=2) -> str:
+def mean_std(mean, std, digits=2) -> str:
+    """``mean ± std`` for a table cell, ``-`` when there is no mean."""
     return "-" if mean is None else f"{mean:.{digits}f} ± {std:.{digits}f}"
 
 
 def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
-    env = gym.make(eid, scenario=scenario, render_mode="rgb_array")
-    try:
-        base = env.unwrapped
-        metrics, trajectory = run_episode(env, reference_policy(env), seed, record=True, frame_every=FRAME_EVERY)
-        stem = eid.split("/")[1]
-        plot = response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
-                             f"{eid} ({scenario}, seed {seed}): reference policy", out / f"{stem}-response.png")
-        strip = image_strip(trajectory.frames, out / f"{stem}-strip.png")
-        animation = gif(trajectory.frames, out / f"{stem}.gif", fps=1.0 / (base.dt * FRAME_EVERY))
-    finally:
-        env.close()
+    stem = eid.split("/")[1]
+    metrics, (plot, strip, animation) = episode_media(
+        eid, reference_policy, seed, out, stem, f"{eid} ({scenario}, seed {seed}): reference policy",
+        {"scenario": scenario}, FRAME_EVERY)
     return {"plot": plot.name, "strip": strip.name, "gif": animation.name, "scenario": scenario,
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance}
 
@@ -111,8 +104,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
             low, high = result["success_interval_95"]
             rows.append(f"| `{eid}` | {scenario} | {len(seeds)} | {result['success_rate']:.0%} "
                         f"[{low:.0%}, {high:.0%}] | {result['falls']} | "
-                        f"{_fmt(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
-                        f"{_fmt(result['return_mean'], result['return_std'], 1)} |")
+                        f"{mean_std(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
+                        f"{mean_std(result['return_mean'], result['return_std'], 1)} |")
         if media:
             named = NAMED_SCENARIOS[task][0]
             media_rows.append((eid, _media(eid, named, seed, out)))
