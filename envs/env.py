@@ -163,8 +163,9 @@ class BipedEnv(gym.Env):
         self._balanced_steps = 0
         self._torques[:] = 0.0
         self._reading = self.body.read(self.ground)
-        return self._observation(), self._info(self._reading, posture.assess(self._reading),
-                                               dict.fromkeys(self.reward_weights, 0.0))
+        state = posture.assess(self._reading)
+        self._count_balanced(state)
+        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0))
 
     def step(self, action):
         action = self._check_action(action)
@@ -198,6 +199,7 @@ class BipedEnv(gym.Env):
             reason = state.fall_reason if self.terminate_when_fallen else None
             terms = reward_terms(state, action)
             weighted = {k: self.reward_weights[k] * v for k, v in terms.items()}
+        self._count_balanced(state)
         info = self._info(reading, state, weighted)
         if reason is not None:
             info["termination_reason"] = reason
@@ -246,13 +248,15 @@ class BipedEnv(gym.Env):
         r = self._reading
         return np.concatenate([r.q, r.qd, r.pad_contact]).astype(np.float32)
 
+    def _count_balanced(self, state) -> None:
+        """Advance the run of consecutive balanced steps (``is_success`` needs SETTLE_TIME of it)."""
+        self._balanced_steps = self._balanced_steps + 1 if state is not None and state.balanced else 0
+
     def _info(self, reading, state, weighted: dict[str, float]) -> dict:
         info = {f"reward_{k}": v for k, v in weighted.items()}
-        balanced = state is not None and state.balanced
-        self._balanced_steps = self._balanced_steps + 1 if balanced else 0
         info.update(
             time=self.time,
-            balanced=balanced,
+            balanced=state is not None and state.balanced,
             is_success=self._balanced_steps * self.dt >= posture.SETTLE_TIME - 1e-9,
             com=reading.com, com_velocity=reading.com_velocity,
             link_angles=reading.link_angles, link_rates=reading.link_rates,

@@ -24,7 +24,7 @@ from bipeds.train.agents import agent_dir, shipped_ids  # noqa: E402
 from bipeds.train.evaluate import evaluate, save  # noqa: E402
 from bipeds.train.plots import episode_media  # noqa: E402
 from bipeds.train.policies import policy_factory  # noqa: E402
-from bipeds.train.report import mean_std  # noqa: E402
+from bipeds.train.report import mean_std, result_cells  # noqa: E402
 
 HELD_OUT_SEED = 1000  # first held-out seed: training used 0.., its evaluations 10000..
 
@@ -56,10 +56,7 @@ def learning_curve_plot(curve: dict, reference_success: float, title: str, path:
 
 
 def _row(eid, name, result):
-    low, high = result["success_interval_95"]
-    return (f"| `{eid}` | {name} | {result['success_rate']:.0%} [{low:.0%}, {high:.0%}] | {result['falls']} | "
-            f"{mean_std(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
-            f"{mean_std(result['return_mean'], result['return_std'], 1)} | {mean_std(result['energy_mean'], result['energy_std'], 1)} |")
+    return f"| `{eid}` | {name} | {result_cells(result)} | {mean_std(result['energy_mean'], result['energy_std'], 1)} |"
 
 
 def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20, media: bool = True) -> Path:

@@ -41,6 +41,14 @@ def mean_std(mean, std, digits=2) -> str:
     return "-" if mean is None else f"{mean:.{digits}f} ± {std:.{digits}f}"
 
 
+def result_cells(result: dict) -> str:
+    """``success [95 % CI] | falls | time to balance | return`` cells of a table row."""
+    low, high = result["success_interval_95"]
+    return (f"{result['success_rate']:.0%} [{low:.0%}, {high:.0%}] | {result['falls']} | "
+            f"{mean_std(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
+            f"{mean_std(result['return_mean'], result['return_std'], 1)}")
+
+
 def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
     stem = eid.split("/")[1]
     metrics, (plot, strip, animation) = episode_media(
@@ -101,11 +109,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
             result = evaluate(eid, reference_policy, seeds, {"scenario": scenario}, progress=False)
             results[f"{eid}:{scenario}"] = result
             save(result, out / "data" / f"{eid.split('/')[1]}-{scenario}.json")
-            low, high = result["success_interval_95"]
-            rows.append(f"| `{eid}` | {scenario} | {len(seeds)} | {result['success_rate']:.0%} "
-                        f"[{low:.0%}, {high:.0%}] | {result['falls']} | "
-                        f"{mean_std(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
-                        f"{mean_std(result['return_mean'], result['return_std'], 1)} |")
+            rows.append(f"| `{eid}` | {scenario} | {len(seeds)} | {result_cells(result)} |")
         if media:
             named = NAMED_SCENARIOS[task][0]
             media_rows.append((eid, _media(eid, named, seed, out)))
