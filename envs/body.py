@@ -102,9 +102,10 @@ class Body:
         """Thesis absolute link angles (rad) from the joint vector ``q``."""
         return self._angle_offset + self._angle_map @ q
 
-    def joint_vector(self, hip_x: float, hip_z: float, angles: dict[str, float], extension: float = 0.0) -> np.ndarray:
+    def joint_vector(self, hip_x: float, hip_z: float, angles: dict[str, float],
+                     extensions: dict[str, float] | None = None) -> np.ndarray:
         """The joint vector placing the hip at (x, z) with the given absolute angles."""
-        return self.kinematics.joint_vector(hip_x, hip_z, angles, extension)
+        return self.kinematics.joint_vector(hip_x, hip_z, angles, extensions)
 
     def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
         for joint, position, velocity in zip(self.movable, q, qd):

@@ -15,7 +15,7 @@ from pybullet_utils import bullet_client
 
 from bipeds.envs import posture
 from bipeds.envs.body import Body
-from bipeds.envs.tasks import REWARD_WEIGHTS, TASKS, reward_terms
+from bipeds.envs.registry import DEFAULT_VARIANTS, task_class
 from bipeds.envs.terrain import Terrain, checked_range
 from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
@@ -68,13 +68,13 @@ class BipedEnv(gym.Env):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
 
-    def __init__(self, body: str = "m2d-2link", task: str = "drop", *, render_mode: str | None = None,
+    def __init__(self, body: str = "m2d-2link", task: str = "drop", *, variant: str | None = None,
+                 render_mode: str | None = None,
                  mu=1.0, slope_deg=None, physics_dt: float = 1.0 / 240.0, frame_skip: int = 2,
                  link_masses: dict | None = None, link_lengths: dict | None = None,
                  terminate_when_fallen: bool = True, reward_weights: dict | None = None,
                  width: int = 320, height: int = 240, **task_kwargs):
-        if task not in TASKS:
-            raise ValueError(f"task must be one of {sorted(TASKS)}, got {task!r}")
+        task_type = task_class(body, task)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
@@ -83,9 +83,12 @@ class BipedEnv(gym.Env):
         for name, value in (("width", width), ("height", height)):
             if isinstance(value, bool) or not isinstance(value, int) or not 16 <= value <= 4096:
                 raise ValueError(f"{name} must be an integer in [16, 4096], got {value!r}")
-        self.params = body_parameters(body).with_changes(link_masses, link_lengths)
-        self.task = TASKS[task](**task_kwargs)
-        self.terrain = Terrain(self.task.default_slope_deg if slope_deg is None else slope_deg, mu)
+        variant = DEFAULT_VARIANTS.get((body, task)) if variant is None else variant
+        self.params = body_parameters(body, variant).with_changes(link_masses, link_lengths)
+        self.task = task_type(**task_kwargs)
+        self.task.bind(self.params)
+        self.terrain = Terrain(self.task.default_slope_deg if slope_deg is None else slope_deg, mu,
+                               **self.task.terrain_features())
         self.reward_weights = self._weights(reward_weights)
         self.terminate_when_fallen = bool(terminate_when_fallen)
         self.physics_dt, self.frame_skip = physics_dt, frame_skip
@@ -127,14 +130,14 @@ class BipedEnv(gym.Env):
         self.time = 0.0
 
     # -- construction helpers -------------------------------------------------
-    @staticmethod
-    def _weights(weights: dict | None) -> dict[str, float]:
+    def _weights(self, weights: dict | None) -> dict[str, float]:
+        defaults = self.task.reward_weights
         if weights is None:
-            return dict(REWARD_WEIGHTS)
-        unknown = set(weights) - set(REWARD_WEIGHTS)
+            return dict(defaults)
+        unknown = set(weights) - set(defaults)
         if unknown:
-            raise ValueError(f"reward_weights: unknown terms {sorted(unknown)}; terms are {sorted(REWARD_WEIGHTS)}")
-        merged = {**REWARD_WEIGHTS, **weights}
+            raise ValueError(f"reward_weights: unknown terms {sorted(unknown)}; terms are {sorted(defaults)}")
+        merged = {**defaults, **weights}
         if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in merged.values()) or sum(merged.values()) <= 0:
             raise ValueError(f"reward_weights must be finite, >= 0 and not all zero, got {weights!r}")
         total = sum(merged.values())
@@ -142,7 +145,7 @@ class BipedEnv(gym.Env):
 
     def _load_body(self, client, customised: bool) -> Body:
         if not customised:
-            return Body(client, self.params, urdf_path(self.params.key))
+            return Body(client, self.params, urdf_path(self.params.name))
         handle, path = tempfile.mkstemp(suffix=".urdf", prefix=f"{self.params.key}-")
         try:
             with os.fdopen(handle, "w") as f:
@@ -165,7 +168,9 @@ class BipedEnv(gym.Env):
         self._reading = self.body.read(self.ground)
         state = posture.assess(self._reading)
         self._count_balanced(state)
-        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0))
+        self.task.start(self._reading)
+        extras = self.task.measure(self._reading, state, self.time)
+        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
 
     def step(self, action):
         action = self._check_action(action)
@@ -194,13 +199,15 @@ class BipedEnv(gym.Env):
             reason = "physics blow-up: non-finite or runaway joint state"
             state = None
             weighted = dict.fromkeys(self.reward_weights, 0.0)
+            extras = {}
         else:
             state = posture.assess(reading)
             reason = state.fall_reason if self.terminate_when_fallen else None
-            terms = reward_terms(state, action)
+            extras = self.task.measure(reading, state, self.time)
+            terms = self.task.reward_terms(state, reading, action)
             weighted = {k: self.reward_weights[k] * v for k, v in terms.items()}
         self._count_balanced(state)
-        info = self._info(reading, state, weighted)
+        info = self._info(reading, state, weighted, extras)
         if reason is not None:
             info["termination_reason"] = reason
             info["is_success"] = False
@@ -252,12 +259,13 @@ class BipedEnv(gym.Env):
         """Advance the run of consecutive balanced steps (``is_success`` needs SETTLE_TIME of it)."""
         self._balanced_steps = self._balanced_steps + 1 if state is not None and state.balanced else 0
 
-    def _info(self, reading, state, weighted: dict[str, float]) -> dict:
+    def _info(self, reading, state, weighted: dict[str, float], extras: dict) -> dict:
         info = {f"reward_{k}": v for k, v in weighted.items()}
+        info.update(extras)
         info.update(
             time=self.time,
             balanced=state is not None and state.balanced,
-            is_success=self._balanced_steps * self.dt >= posture.SETTLE_TIME - 1e-9,
+            is_success=self.task.succeeded(self._balanced_steps * self.dt),
             com=reading.com, com_velocity=reading.com_velocity,
             link_angles=reading.link_angles, link_rates=reading.link_rates,
             pad_forces=reading.pad_forces, pad_contact=reading.pad_contact,

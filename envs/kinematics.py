@@ -25,13 +25,16 @@ class PlanarKinematics:
         self._column = {name: k for k, name in enumerate(self.joint_names)}
         self.total_mass = params.total_mass
 
-    def joint_vector(self, hip_x: float, hip_z: float, angles: dict[str, float], extension: float = 0.0) -> np.ndarray:
+    def joint_vector(self, hip_x: float, hip_z: float, angles: dict[str, float],
+                     extensions: dict[str, float] | None = None) -> np.ndarray:
         """The joint vector placing the hip at (x, z) with the given absolute angles.
 
-        ``angles`` maps link names to thesis angles (Tables 6.2, 6.4, 6.6 list
+        ``angles`` maps link names to thesis angles (Tables 6.2-6.12 list
         initial conditions this way); a link left out keeps its zero-pose
-        angle relative to its parent; every extension is set to ``extension``.
+        angle relative to its parent; ``extensions`` maps leg-extension links
+        to their stroke in m (0 when left out).
         """
+        extensions = extensions or {}
         named = {s.name for s in self.params.segments if s.length > 0.0}
         unknown = set(angles) - named
         if unknown:
@@ -47,7 +50,7 @@ class PlanarKinematics:
             k = self._column[seg.joint]
             if seg.kind == "prismatic":
                 absolute[seg.name] = absolute[seg.parent]
-                q[k] = extension
+                q[k] = extensions.get(seg.name, 0.0)
                 continue
             relative_zero = seg.angle - self.params.segment(seg.parent).angle
             absolute[seg.name] = angles.get(seg.name, absolute[seg.parent] + relative_zero)

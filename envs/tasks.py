@@ -14,8 +14,11 @@ step; success and falling are defined once, in :mod:`bipeds.envs.posture`.
   ``"random"`` perturbs every link angle and rate by ``reset_noise_scale`` and
   pushes the body link with a horizontal impulse drawn from ``push_impulse``
   (N s, random sign) at a time drawn from ``push_time``; ``"still"`` stands
-  exactly upright, unpushed.
-* ``incline`` (6.1): ``drop`` onto a slope (``slope_deg`` defaults to 5).
+  exactly upright, unpushed.  A biped stands on both feet
+  (``support="double"``) or on its left foot with the right one lifted
+  (``"single"``, 6.2.1-6.2.3 "one foot touching").
+* ``incline`` (6.1): ``drop`` onto a slope (``slope_deg`` defaults to 5);
+  the bipeds' incline is a walk (:mod:`bipeds.envs.walking`).
 """
 
 from __future__ import annotations
@@ -46,12 +49,40 @@ def reward_terms(state: posture.Posture, action: np.ndarray) -> dict[str, float]
 
 
 class Task:
-    """Base task; subclasses define ``scenarios`` and ``initial_state``."""
+    """Base task; subclasses define ``scenarios`` and ``initial_state``.
+
+    The environment asks a task for the reset state, the external push, the
+    reward terms of each step (``reward_terms``, weighted by
+    ``reward_weights``), the task's own ``info`` entries (``measure``) and
+    success (``succeeded``: by default balanced and still for
+    ``posture.SETTLE_TIME``).
+    """
 
     name = ""
     scenarios: tuple[str, ...] = ()
     duration = 5.0  # s, the registered time limit
     default_slope_deg = 0.0
+    reward_weights = REWARD_WEIGHTS
+
+    def bind(self, params) -> None:
+        """Check the task's parameters against the body it will run on."""
+
+    def terrain_features(self) -> dict:
+        """Extra :class:`~bipeds.envs.terrain.Terrain` arguments (stairs)."""
+        return {}
+
+    def reward_terms(self, state: posture.Posture, reading, action: np.ndarray) -> dict[str, float]:
+        return reward_terms(state, action)
+
+    def start(self, reading) -> None:
+        """Called after every reset with the first reading."""
+
+    def measure(self, reading, state: posture.Posture | None, time: float) -> dict:
+        """The task's own ``info`` entries after a step."""
+        return {}
+
+    def succeeded(self, balanced_time: float) -> bool:
+        return balanced_time >= posture.SETTLE_TIME - 1e-9
 
     def __init__(self, scenario: str = "random", reset_noise_scale: float = 0.05):
         if scenario not in self.scenarios:
@@ -78,6 +109,14 @@ class Task:
         return q, qd
 
 
+def level_extensions(params) -> dict[str, float]:
+    """Extensions that make every leg of an extension biped as long as their mean
+    (Table 6.7's legs are 1.2 m and 1.0 m: on both feet they stand at 1.1 m)."""
+    legs = {s.name: params.segment(s.parent).length for s in params.segments if s.kind == "prismatic"}
+    mean = sum(legs.values()) / len(legs) if legs else 0.0
+    return {name: mean - length for name, length in legs.items()}
+
+
 class Drop(Task):
     """Released in the air; lands and must hold a balanced posture (6.1)."""
 
@@ -94,7 +133,7 @@ class Drop(Task):
     def initial_state(self, body, terrain, rng):
         thesis = THESIS_DROPS[body.params.key]
         if self.scenario == "random":
-            q = body.joint_vector(0.0, 3.0, {})
+            q = body.joint_vector(0.0, 3.0, {}, extensions=level_extensions(body.params))
             revolute = np.flatnonzero(body.revolute_mask)
             q[revolute] += rng.uniform(-1, 1, len(revolute)) * self.reset_noise_scale
             qd = np.zeros_like(q)
@@ -115,20 +154,54 @@ class Incline(Drop):
     default_slope_deg = 5.0
 
 
+FREE_LEG_LIFT = 0.5  # rad the lifted leg's thigh swings forward and its shank back (single support)
+FREE_EXTENSION = -0.15  # m the lifted leg of an extension biped retracts (single support)
+
+
+def free_leg_pose(params, side: str = "right") -> tuple[dict, dict]:
+    """Absolute angles and extensions of a biped's lifted ``side`` leg (single support)."""
+    angles, extensions = {}, {}
+    for seg in params.segments:
+        if not seg.name.startswith(side + "_"):
+            continue
+        if seg.kind == "prismatic":
+            extensions[seg.name] = FREE_EXTENSION
+        elif seg.name.endswith("_thigh") or (seg.name.endswith("_leg") and not extensions):
+            angles[seg.name] = seg.angle + FREE_LEG_LIFT * (0.5 if seg.name.endswith("_leg") else 1.0)
+        elif seg.name.endswith("_shank"):
+            angles[seg.name] = seg.angle - FREE_LEG_LIFT
+    return angles, extensions
+
+
 class Balance(Task):
-    """Standing on the foot near equilibrium, perturbed and pushed (6.2)."""
+    """Standing near equilibrium, perturbed and pushed (6.2)."""
 
     name = "balance"
     scenarios = ("random", "still")
 
     def __init__(self, scenario: str = "random", push_impulse=(0.1, 0.4), push_time=(1.0, 2.0),
-                 reset_noise_scale: float = 0.01):
+                 reset_noise_scale: float = 0.01, support: str | None = None):
         super().__init__(scenario, reset_noise_scale)
         self.push_impulse = checked_range("push_impulse", push_impulse, 0.0, 20.0)
         self.push_time = checked_range("push_time", push_time, 0.0, self.duration)
+        if support not in (None, "double", "single"):
+            raise ValueError(f"support must be 'double' or 'single', got {support!r}")
+        self.support = support
+
+    def bind(self, params) -> None:
+        if not params.legs:
+            if self.support is not None:
+                raise ValueError(f"support: {params.key} is a monoped (one foot); leave support unset")
+            self.support = "single"
+        elif self.support is None:
+            self.support = "double"
 
     def initial_state(self, body, terrain, rng):
-        q = body.joint_vector(0.0, 3.0, {})
+        if self.support == "double":
+            angles, extensions = {}, level_extensions(body.params)
+        else:
+            angles, extensions = free_leg_pose(body.params) if body.params.legs else ({}, {})
+        q = body.joint_vector(0.0, 3.0, angles, extensions=extensions)
         qd = np.zeros_like(q)
         if self.scenario == "random":
             revolute = np.flatnonzero(body.revolute_mask)

@@ -117,6 +117,17 @@ class BodyParameters:
     pads: tuple[Pad, ...]
     pinned_at: str  # where the linearised balance model is pinned (5.8)
     description: str = ""
+    variant: str = ""  # which documented parameter set of the body this is ("" = its only one)
+
+    @property
+    def name(self) -> str:
+        """The key, with the variant when the body has several (``b2d-3link-walk``)."""
+        return f"{self.key}-{self.variant}" if self.variant else self.key
+
+    @property
+    def legs(self) -> tuple[str, ...]:
+        """Leg prefixes of a biped (``("left", "right")``); empty for a monoped."""
+        return tuple(side for side in SIDES if any(s.name.startswith(side + "_") for s in self.segments))
 
     def segment(self, name: str) -> Segment:
         for s in self.segments:
@@ -208,12 +219,102 @@ M2D_4LINK = BodyParameters(
     pinned_at="ankle",
 )
 
-BODIES: dict[str, BodyParameters] = {b.key: b for b in (M2D_2LINK, M2D_3LINK, M2D_4LINK)}
 
 
-def body_parameters(key: str) -> BodyParameters:
-    """The parameter set of body ``key`` (e.g. ``"m2d-2link"``)."""
-    try:
+# -- planar sagittal bipeds (4.2.2): two legs hang from the same hip ------------
+# Links are named by side; the thesis numbers leg 1 "left" (links 2, 3 and foot
+# 6 of the 7-link) and leg 2 "right".  Both legs move in one plane and never
+# collide with each other (PyBullet skips self-collision unless asked).
+SIDES = ("left", "right")
+
+
+def _extension_leg(side: str, mass: float, length: float) -> tuple[Segment, ...]:
+    return (
+        Segment(f"{side}_leg", mass, length, DOWN, "torso", f"{side}_hip", 0.0, torque_limit=250.0),
+        Segment(f"{side}_extension", EXTENSION_MASS, 0.0, DOWN, f"{side}_leg", f"{side}_leg_extension", None,
+                kind="prismatic"),
+    )
+
+
+def _knee_leg(side: str, feet: bool) -> tuple[Segment, ...]:
+    leg = (
+        Segment(f"{side}_thigh", 0.5, 0.5, DOWN, "torso", f"{side}_hip", 0.0, torque_limit=250.0, damping=0.1),
+        Segment(f"{side}_shank", 0.5, 0.5, DOWN, f"{side}_thigh", f"{side}_knee", None, torque_limit=250.0,
+                damping=0.1),
+    )
+    if feet:
+        leg += (Segment(f"{side}_foot", 0.2, 0.3, 0.0, f"{side}_shank", f"{side}_ankle", None, start=-FOOT_HEEL,
+                        torque_limit=60.0, damping=0.1),)
+    return leg
+
+
+def _foot_pads(side: str) -> tuple[Pad, ...]:
+    return (Pad(f"{side}_heel_pad", f"{side}_foot", -FOOT_HEEL, FOOT_DROP - PAD_RADIUS),
+            Pad(f"{side}_toe_pad", f"{side}_foot", 0.3 - FOOT_HEEL, FOOT_DROP - PAD_RADIUS))
+
+
+B2D_3LINK_BALANCE = BodyParameters(
+    key="b2d-3link",
+    thesis="4.2.2, 6.2.1, Table 6.7 (balancing set)",
+    description="planar biped: body + two unequal legs (1.2 m, 1.0 m) with kinematic extensions, 5 DOF",
+    segments=(_torso(2.0, 2.0), *_extension_leg("left", 1.0, 1.2), *_extension_leg("right", 1.0, 1.0)),
+    pads=(Pad("left_foot_pad", "left_extension"), Pad("right_foot_pad", "right_extension")),
+    pinned_at="left_foot_pad",
+    variant="balance",
+)
+
+B2D_3LINK_WALK = replace(
+    B2D_3LINK_BALANCE,
+    thesis="4.2.2, 6.3.1, Table 6.16 (walking set)",
+    description="planar biped: body + two 0.5 kg, 0.5 m legs with kinematic extensions, 5 DOF",
+    segments=(_torso(2.0, 2.0), *_extension_leg("left", 0.5, 0.5), *_extension_leg("right", 0.5, 0.5)),
+    variant="walk",
+)
+
+B2D_5LINK = BodyParameters(
+    key="b2d-5link",
+    thesis="4.2.2, 6.2.2, 6.3.2, Tables 6.9 / 6.18",
+    description="planar biped: body + two legs of thigh and shank, 7 DOF",
+    segments=(_torso(2.0, 2.0), *_knee_leg("left", False), *_knee_leg("right", False)),
+    pads=(Pad("left_foot_pad", "left_shank"), Pad("right_foot_pad", "right_shank")),
+    pinned_at="left_foot_pad",
+)
+
+B2D_7LINK = BodyParameters(
+    key="b2d-7link",
+    thesis="4.2.2, 6.2.3, 6.3.3, Tables 6.11 / 6.20",
+    description="planar biped: body + two legs of thigh, shank and foot with heel and toe pads, 9 DOF",
+    segments=(_torso(2.0, 2.0), *_knee_leg("left", True), *_knee_leg("right", True)),
+    pads=(*_foot_pads("left"), *_foot_pads("right")),
+    pinned_at="left_ankle",
+)
+
+BODIES: dict[str, BodyParameters] = {b.key: b for b in (M2D_2LINK, M2D_3LINK, M2D_4LINK, B2D_3LINK_BALANCE,
+                                                        B2D_5LINK, B2D_7LINK)}
+# bodies shipped in more than one documented parameter set, by variant name
+VARIANTS: dict[str, dict[str, BodyParameters]] = {
+    "b2d-3link": {"balance": B2D_3LINK_BALANCE, "walk": B2D_3LINK_WALK},
+}
+
+
+def body_parameters(key: str, variant: str | None = None) -> BodyParameters:
+    """The parameter set of body ``key`` (e.g. ``"m2d-2link"``), and of its
+    ``variant`` where it has several (``b2d-3link``: ``"balance"``, Table 6.7,
+    the default, or ``"walk"``, Table 6.16)."""
+    if key not in BODIES:
+        raise ValueError(f"body must be one of {sorted(BODIES)}, got {key!r}")
+    if variant is None:
         return BODIES[key]
-    except KeyError:
-        raise ValueError(f"body must be one of {sorted(BODIES)}, got {key!r}") from None
+    choices = VARIANTS.get(key, {})
+    if variant not in choices:
+        allowed = sorted(choices) or "none (the body has one parameter set)"
+        raise ValueError(f"variant must be one of {allowed} for body {key!r}, got {variant!r}")
+    return choices[variant]
+
+
+def all_parameter_sets() -> list[BodyParameters]:
+    """Every shipped parameter set: each body, and each variant of those with several."""
+    out = []
+    for key, body in BODIES.items():
+        out.extend(VARIANTS[key].values() if key in VARIANTS else [body])
+    return out

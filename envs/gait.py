@@ -1,0 +1,64 @@
+"""Gait measurement from foot contacts (thesis 3.2, 6.6).
+
+A leg is in *stance* while any of its pads touches the ground and in *swing*
+otherwise; a *step* is a touchdown of one leg after at least ``MIN_SWING``
+seconds in the air (shorter gaps are contact chatter, not steps).  From the
+touchdowns come the step count, step length (horizontal distance between
+successive touchdowns), step frequency (steps per second between the first
+and the last touchdown) and the stance / swing / double-support fractions of
+the time since the first step, to set beside the human figures of 3.2 (stance
+about 60 % of the cycle, double support about 25 %, 80-100 steps/min).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+MIN_SWING = 0.08  # s a foot must be off the ground before its touchdown counts as a step
+
+
+class GaitTracker:
+    """Touchdowns and support phases of each leg over one episode."""
+
+    def __init__(self, pad_names: tuple[str, ...], legs: tuple[str, ...]):
+        self.legs = legs
+        self._rows = [np.array([n.startswith(leg + "_") for n in pad_names]) for leg in legs]
+        self.reset()
+
+    def reset(self) -> None:
+        self.touchdowns: list[tuple[float, str, float]] = []  # (time, leg, pad x)
+        self._stance = [True] * len(self.legs)
+        self._air_time = [0.0] * len(self.legs)
+        self._time_since_first = 0.0
+        self._stance_time = 0.0
+        self._double_time = 0.0
+
+    def update(self, time: float, dt: float, pad_contact: np.ndarray, pad_positions: np.ndarray) -> None:
+        stance = [bool(pad_contact[rows].any()) for rows in self._rows]
+        for k, (leg, rows) in enumerate(zip(self.legs, self._rows)):
+            if stance[k] and not self._stance[k] and self._air_time[k] >= MIN_SWING:
+                self.touchdowns.append((time, leg, float(pad_positions[rows, 0].mean())))
+            self._air_time[k] = 0.0 if stance[k] else self._air_time[k] + dt
+        self._stance = stance
+        if self.touchdowns:
+            self._time_since_first += dt
+            self._stance_time += dt * sum(stance) / len(stance)
+            self._double_time += dt * all(stance)
+
+    @property
+    def step_count(self) -> int:
+        return len(self.touchdowns)
+
+    def metrics(self) -> dict[str, float]:
+        """Step count, mean step length (m), step frequency (1/s) and phase fractions."""
+        xs = [x for _, _, x in self.touchdowns]
+        times = [t for t, _, _ in self.touchdowns]
+        span = times[-1] - times[0] if len(times) > 1 else 0.0
+        elapsed = self._time_since_first
+        return {
+            "step_count": self.step_count,
+            "step_length": float(np.mean(np.abs(np.diff(xs)))) if len(xs) > 1 else 0.0,
+            "step_frequency": (len(times) - 1) / span if span > 0 else 0.0,
+            "stance_fraction": self._stance_time / elapsed if elapsed > 0 else 0.0,
+            "double_support_fraction": self._double_time / elapsed if elapsed > 0 else 0.0,
+        }

@@ -1,0 +1,156 @@
+"""Walking tasks of the planar bipeds: walk, incline and stairs (thesis 6.3).
+
+Every walk starts standing on both feet (6.3.1: "the model starts from a
+balancing state and transitions to a steady-state gait cycle"); scenario
+``"random"`` perturbs the joint angles by up to ``reset_noise_scale``,
+``"still"`` stands exactly upright.
+
+* ``walk``: reach and hold the commanded forward speed ``target_speed``
+  (m/s); ``speed_change=(time, speed)`` changes the command mid-episode.
+* ``incline``: the same walk on a slope (``slope_deg``, positive uphill,
+  default 5).
+* ``stairs``: walk over a flight of ``steps`` treads of ``rise`` by ``run``
+  m, going ``direction="down"`` (6.3.4) or ``"up"``.
+
+Success (the one definition for walk-type tasks): the centre of mass has
+covered ``distance`` m (for stairs: past the last tread by ``STAIRS_MARGIN``)
+without a fall, at a mean speed, measured after the first
+``STARTUP_TIME`` s, within ``SPEED_TOLERANCE`` (a fraction) of the mean
+commanded speed over the same time.  ``info`` carries the gait figures of
+:class:`~bipeds.envs.gait.GaitTracker` and ``distance``, ``speed`` (that mean),
+``target_speed`` (now) and ``speed_error`` (mean minus commanded).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bipeds.envs.gait import GaitTracker
+from bipeds.envs.rewards import tolerance
+from bipeds.envs.tasks import Task, level_extensions
+from bipeds.envs.terrain import Stairs, checked_range
+
+SPEED_RANGE = (0.1, 1.5)  # m/s, allowed commanded speeds
+STARTUP_TIME = 2.0  # s from standing before the speed is measured
+SPEED_TOLERANCE = 0.25  # fraction of the commanded speed
+STAIRS_MARGIN = 0.3  # m past the last tread that counts as "reached the bottom (top)"
+WALK_REWARD_WEIGHTS = {"speed": 0.5, "upright": 0.3, "effort": 0.2}
+
+
+class Walk(Task):
+    """Walk from standing at ``target_speed`` for ``distance`` m (6.3, 5.7.2)."""
+
+    name = "walk"
+    scenarios = ("random", "still")
+    duration = 12.0
+    reward_weights = WALK_REWARD_WEIGHTS
+
+    def __init__(self, scenario: str = "random", target_speed: float = 0.5, distance: float = 3.0,
+                 speed_change=None, reset_noise_scale: float = 0.01):
+        super().__init__(scenario, reset_noise_scale)
+        self.target_speed = checked_range("target_speed", target_speed, *SPEED_RANGE)[0]
+        self.distance = checked_range("distance", distance, 0.5, 20.0)[0]
+        if speed_change is not None:
+            if not isinstance(speed_change, (tuple, list)) or len(speed_change) != 2:
+                raise TypeError(f"speed_change must be None or a (time, speed) pair, got {speed_change!r}")
+            checked_range("speed_change time", speed_change[0], 0.0, self.duration)
+            checked_range("speed_change speed", speed_change[1], *SPEED_RANGE)
+            speed_change = (float(speed_change[0]), float(speed_change[1]))
+        self.speed_change = speed_change
+        slowest = min(self.target_speed, speed_change[1] if speed_change else math.inf)
+        if STARTUP_TIME + self.distance / (slowest * (1 - SPEED_TOLERANCE)) > self.duration:
+            raise ValueError(f"distance {self.distance} m at {slowest} m/s does not fit the {self.duration} s "
+                             f"episode; choose distance <= {(self.duration - STARTUP_TIME) * slowest * 0.75:.2f} m")
+        self.gait = None
+
+    def bind(self, params) -> None:
+        if not params.legs:
+            raise ValueError(f"task {self.name!r} needs a biped; {params.key} is a monoped")
+        self.gait = GaitTracker(tuple(p.name for p in params.pads), params.legs)
+
+    def command(self, time: float) -> float:
+        """The commanded forward speed (m/s) at ``time``."""
+        if self.speed_change is not None and time >= self.speed_change[0]:
+            return self.speed_change[1]
+        return self.target_speed
+
+    def goal_distance(self) -> float:
+        return self.distance
+
+    def initial_state(self, body, terrain, rng):
+        q = body.joint_vector(0.0, 3.0, {}, extensions=level_extensions(body.params))
+        qd = np.zeros_like(q)
+        if self.scenario == "random":
+            revolute = np.flatnonzero(body.revolute_mask)
+            q[revolute] += rng.uniform(-1, 1, len(revolute)) * self.reset_noise_scale
+        return self._place(body, terrain, q, qd, 0.0)
+
+    def start(self, reading) -> None:
+        self.gait.reset()
+        self._time = 0.0
+        self._x0 = float(reading.com[0])
+        self._x_startup = None
+        self._commanded = 0.0  # integral of the command since STARTUP_TIME
+        self._reached = False
+
+    def reward_terms(self, state, reading, action):
+        effort = math.sqrt(float(action @ action) / len(action))
+        target = self.command(self._time)
+        return {
+            "speed": tolerance(float(reading.com_velocity[0]) - target, (-0.1 * target, 0.1 * target), margin=0.5),
+            "upright": tolerance(state.upright_error, (0.0, 0.1), margin=0.5),
+            "effort": tolerance(effort, (0.0, 0.0), margin=1.0),
+        }
+
+    def measure(self, reading, state, time):
+        dt = time - self._time
+        self._time = time
+        self.gait.update(time, dt, reading.pad_contact, reading.pad_positions)
+        x = float(reading.com[0])
+        if time >= STARTUP_TIME - 1e-9:
+            if self._x_startup is None:
+                self._x_startup, self._t_startup = x, time
+            else:
+                self._commanded += self.command(time) * dt
+        elapsed = time - self._t_startup if self._x_startup is not None else 0.0
+        speed = (x - self._x_startup) / elapsed if elapsed > 0 else 0.0
+        commanded = self._commanded / elapsed if elapsed > 0 else self.command(time)
+        covered = x - self._x0
+        if (not self._reached and covered >= self.goal_distance() and elapsed > 0
+                and abs(speed - commanded) <= SPEED_TOLERANCE * commanded):
+            self._reached = True
+        return {"distance": covered, "speed": speed, "target_speed": self.command(time),
+                "speed_error": speed - commanded, **self.gait.metrics()}
+
+    def succeeded(self, balanced_time: float) -> bool:
+        return self._reached
+
+
+class InclineWalk(Walk):
+    """The walk on a slope (6.3.4: the body lean follows the slope)."""
+
+    name = "incline"
+    default_slope_deg = 5.0
+
+
+class StairsWalk(Walk):
+    """Walk down (6.3.4) or up (beyond the thesis) a flight of stairs."""
+
+    name = "stairs"
+
+    def __init__(self, scenario: str = "random", direction: str = "down", rise: float = 0.05,
+                 run: float = 0.5, steps: int = 5, target_speed: float = 0.5, reset_noise_scale: float = 0.01):
+        if direction not in ("down", "up"):
+            raise ValueError(f"direction must be 'down' or 'up', got {direction!r}")
+        rise = checked_range("rise", rise, 0.0, 0.3)[0]
+        run = checked_range("run", run, 0.2, 2.0)[0]
+        if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 20:
+            raise ValueError(f"steps must be an integer in [1, 20], got {steps!r}")
+        self.flight = Stairs(direction, rise, run, steps)
+        super().__init__(scenario, target_speed, self.flight.end + STAIRS_MARGIN, None, reset_noise_scale)
+
+    def terrain_features(self) -> dict:
+        return {"stairs": self.flight}
+
