@@ -16,6 +16,12 @@ accelerations).  Reduced by the velocity map ``qd = T(theta) theta_d``::
 which is linearised by central differences into ``x_d = A x + B u`` with the
 state ordered as the thesis prints its gains: angle then rate of each link
 from the pin upward (6.1.1: leg, body).
+
+A biped pinned at one foot (single support, 6.2.1-6.2.3 "one foot touching")
+adds its free leg's links after the body, from the hip down (its foot, under
+an independent joint servo, is held).  The free leg is held at ``free_pose``
+and the stance leg leans, straight, until the centre of mass is over the pin:
+that equilibrium needs the static torques ``u0``, part of the model.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pybullet as p
+from scipy.optimize import brentq
 from pybullet_utils import bullet_client
 
 from bipeds.envs.kinematics import PlanarKinematics
@@ -43,8 +50,9 @@ class LinearModel:
     B: np.ndarray
     states: tuple[str, ...]  # e.g. ("theta_leg", "dtheta_leg", "theta_torso", "dtheta_torso")
     inputs: tuple[str, ...]  # joint names, from the pin upward
-    links: tuple[str, ...]  # pendulum links, from the pin upward
-    equilibrium: dict  # absolute angle of every pendulum link at equilibrium
+    links: tuple[str, ...]  # state links: the pendulum from the pin upward, then a free leg from the hip down
+    equilibrium: dict  # absolute angle of every state link at equilibrium
+    u0: np.ndarray  # static input torques that hold the equilibrium (zero when upright)
 
 
 def pendulum_links(params: BodyParameters) -> tuple[str, ...]:
@@ -62,6 +70,13 @@ def pendulum_links(params: BodyParameters) -> tuple[str, ...]:
     return tuple(chain)
 
 
+def free_links(params: BodyParameters) -> tuple[str, ...]:
+    """Links of a biped's free leg (not the pendulum, not a foot), from the hip down."""
+    chain = pendulum_links(params)
+    return tuple(s.name for s in params.segments
+                 if s.length > 0.0 and s.name not in chain and s.angle != 0.0)
+
+
 def pin_point(params: BodyParameters) -> tuple[str, float]:
     """(link, distance along its axis) of the pinned point: a pad's tip or a joint."""
     for pad in params.pads:
@@ -71,8 +86,11 @@ def pin_point(params: BodyParameters) -> tuple[str, float]:
     return seg.name, 0.0
 
 
-def pinned_model(params: BodyParameters) -> LinearModel:
-    """The thesis' pinned-foot linear model of ``params`` (see module docstring)."""
+def pinned_model(params: BodyParameters, free_pose: tuple = ()) -> LinearModel:
+    """The thesis' pinned-foot linear model of ``params`` (see module docstring).
+
+    ``free_pose``: (link, absolute angle) pairs placing the free leg's links.
+    """
     client = bullet_client.BulletClient(p.DIRECT)
     handle, path = tempfile.mkstemp(suffix=".urdf")
     try:
@@ -82,7 +100,7 @@ def pinned_model(params: BodyParameters) -> LinearModel:
         client.setGravity(0.0, 0.0, -GRAVITY)
         infos = [client.getJointInfo(robot, j) for j in range(client.getNumJoints(robot))]
         joint_names = tuple(i[1].decode() for i in infos if i[2] != p.JOINT_FIXED)
-        return _linearise(params, joint_names,
+        return _linearise(params, joint_names, dict(free_pose),
                           mass_matrix=lambda q: np.array(client.calculateMassMatrix(robot, list(q))),
                           gravity=lambda q: np.array(client.calculateInverseDynamics(
                               robot, list(q), [0.0] * len(q), [0.0] * len(q))))
@@ -91,10 +109,11 @@ def pinned_model(params: BodyParameters) -> LinearModel:
         client.disconnect()
 
 
-def _linearise(params, joint_names, mass_matrix, gravity) -> LinearModel:
+def _linearise(params, joint_names, free_pose, mass_matrix, gravity) -> LinearModel:
     kin = PlanarKinematics(params, joint_names)
-    links = pendulum_links(params)
-    equilibrium = {name: params.segment(name).angle for name in links}
+    chain, free = pendulum_links(params), free_links(params)
+    links = chain + free
+    equilibrium = {name: free_pose.get(name, params.segment(name).angle) for name in links}
     held = {s.name: s.angle for s in params.segments if s.length > 0.0 and s.name not in links}
     pin_link, pin_along = pin_point(params)
     column = {name: k for k, name in enumerate(joint_names)}
@@ -109,6 +128,12 @@ def _linearise(params, joint_names, mass_matrix, gravity) -> LinearModel:
         columns = [(q_of(theta + STEP * e) - q_of(theta - STEP * e)) / (2 * STEP) for e in np.eye(len(theta))]
         return np.array(columns).T
 
+    if free:  # lean the straight stance leg until the centre of mass is over the pin
+        def cg_offset(lean: float) -> float:
+            theta = np.array([equilibrium[n] + (lean if n in chain[:-1] else 0.0) for n in links])
+            return kin.center_of_mass(q_of(theta), np.zeros(len(joint_names)))[0][0]
+        lean = brentq(cg_offset, -0.6, 0.6)
+        equilibrium.update({n: equilibrium[n] + lean for n in chain[:-1]})
     theta0 = np.array([equilibrium[n] for n in links])
     T = velocity_map(theta0)
     M = T.T @ mass_matrix(q_of(theta0)) @ T
@@ -119,8 +144,9 @@ def _linearise(params, joint_names, mass_matrix, gravity) -> LinearModel:
     stiffness = np.array([(generalised_gravity(theta0 + STEP * 10 * e) - generalised_gravity(theta0 - STEP * 10 * e))
                           / (2 * STEP * 10) for e in np.eye(len(links))]).T
 
-    inputs = [s.joint for s in params.segments if s.kind == "revolute" and s.joint and s.torque_limit > 0]
-    inputs.sort(key=lambda j: -[s.joint for s in params.segments].index(j))  # from the pin upward
+    # the pin joint (an ankle), then the joints of the state links: from the pin upward, then the free leg
+    inputs = [params.pinned_at] if params.pinned_at in column else []
+    inputs += [params.segment(n).joint for n in links if params.segment(n).joint is not None]
     S = np.zeros((len(joint_names), len(inputs)))
     damping = np.zeros(len(joint_names))
     for k, joint in enumerate(inputs):
@@ -133,6 +159,8 @@ def _linearise(params, joint_names, mass_matrix, gravity) -> LinearModel:
     A[n:, :n] = -M_inv @ stiffness
     A[n:, n:] = -M_inv @ (T.T @ np.diag(damping) @ T)
     B = np.vstack([np.zeros((n, len(inputs))), M_inv @ T.T @ S])
+    u0 = np.linalg.lstsq(T.T @ S, generalised_gravity(theta0), rcond=None)[0]
     order = [i for k in range(n) for i in (k, n + k)]  # angle, rate per link
     states = tuple(name for link in links for name in (f"theta_{link}", f"dtheta_{link}"))
-    return LinearModel(A[np.ix_(order, order)], B[order], states, tuple(inputs), links, equilibrium)
+    return LinearModel(A[np.ix_(order, order)], B[order], states, tuple(inputs), links, equilibrium,
+                       np.where(np.abs(u0) < 1e-9, 0.0, u0))

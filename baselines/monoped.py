@@ -40,7 +40,8 @@ class MonopedReference:
     ``AIRBORNE_TIME`` after a touchdown keep the balance controller in charge.
     """
 
-    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float):
+    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
+                 weights: str | None = None):
         self.params = params
         self.joint_names = tuple(n[2:] for n in observation_names if n.startswith("q_"))
         self.n = len(self.joint_names)
@@ -48,7 +49,7 @@ class MonopedReference:
         self.torque_joint_names = tuple(torque_joint_names)
         self.torque_limits = np.asarray(torque_limits, dtype=float)
         self.n_actions = len(self.torque_joint_names) + sum(s.kind == "prismatic" for s in params.segments)
-        self.gains = balance_gains(params, dt)
+        self.gains = balance_gains(params, dt, weights)
         model = self.gains.model
         self._input_rows = [self.torque_joint_names.index(j) for j in model.inputs]
         self._equilibrium = np.array([v for link in model.links for v in (model.equilibrium[link], 0.0)])
@@ -179,10 +180,11 @@ class MonopedReference:
         """PD gains from the inertia the joint drives in flight, 1 / (M^-1)_jj.
 
         M is the free body's mass matrix in the thesis' drop pose (Tables 6.2,
-        6.4, 6.6 angles); the servos then have natural frequency
+        6.4, 6.6 angles; upright for a biped's virtual leg); the servos then have natural frequency
         ``FLIGHT_FREQUENCY`` and damping ratio ``FLIGHT_DAMPING``.
         """
-        pose = self.kin.joint_vector(0.0, 0.0, THESIS_DROPS[self.params.key].angles)
+        drop = THESIS_DROPS.get(self.params.key)
+        pose = self.kin.joint_vector(0.0, 0.0, drop.angles if drop else {})
         k = self.joint_names.index(joint)
         inertia = 1.0 / np.linalg.inv(self.kin.mass_matrix(pose))[k, k]
         return inertia * FLIGHT_FREQUENCY**2, 2.0 * FLIGHT_DAMPING * FLIGHT_FREQUENCY * inertia

@@ -1,0 +1,30 @@
+"""PD joint servos that stay stable at the environment's control period.
+
+The thesis' PD gains (Tables 6.15, 6.17, 6.19) were tuned on its own,
+finer integration.  A PD torque held for one control step ``dt`` on a joint
+of inertia ``I`` is stable only while ``kd dt / I`` and ``kp dt^2 / I`` stay
+small; a 0.2 kg foot under Table 6.19's Kd = 4 at 120 Hz is not.  Each servo
+therefore uses the table's gains, capped at ``DAMPING_CAP I / dt`` and
+``STIFFNESS_CAP I / dt^2`` with ``I`` the inertia the joint drives when its
+link swings free (1 / (M^-1)_jj of the free body's mass matrix).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bipeds.envs.kinematics import PlanarKinematics
+
+DAMPING_CAP = 0.5
+STIFFNESS_CAP = 0.25
+
+
+def joint_inertias(kin: PlanarKinematics, pose: np.ndarray) -> dict[str, float]:
+    """Inertia (kg m^2) each joint drives in ``pose`` with the rest of the body free."""
+    inverse = np.linalg.inv(kin.mass_matrix(pose))
+    return {name: 1.0 / inverse[k, k] for k, name in enumerate(kin.joint_names)}
+
+
+def capped_gains(kp: float, kd: float, inertia: float, dt: float) -> tuple[float, float]:
+    """(kp, kd) capped for stability at control period ``dt`` (see module docstring)."""
+    return min(kp, STIFFNESS_CAP * inertia / dt**2), min(kd, DAMPING_CAP * inertia / dt)
