@@ -8,19 +8,37 @@ import pytest
 from pybullet_utils import bullet_client
 
 from bipeds.urdf.generate import body_urdf, urdf_path
-from bipeds.urdf.parameters import BODIES
+from bipeds.urdf.parameters import BODIES, all_parameter_sets
 
-# Tables 6.1, 6.3, 6.5: (mass kg, length m) per link, body link first
+_KNEE_LEG = {"thigh": (0.5, 0.5), "shank": (0.5, 0.5)}
+_FOOT = {"foot": (0.2, 0.3)}
+
+
+def _legs(**links):
+    return {f"{side}_{name}": value for side in ("left", "right") for name, value in links.items()}
+
+
+# Tables 6.1, 6.3, 6.5 (monopeds), 6.7 / 6.16 (b2d-3link's two sets), 6.9 / 6.18, 6.11 / 6.20:
+# (mass kg, length m) per link, keyed by the parameter set's name
 THESIS_TABLES = {
     "m2d-2link": {"torso": (2.0, 2.0), "leg": (1.0, 1.0)},
-    "m2d-3link": {"torso": (2.0, 2.0), "thigh": (0.5, 0.5), "shank": (0.5, 0.5)},
-    "m2d-4link": {"torso": (2.0, 2.0), "thigh": (0.5, 0.5), "shank": (0.5, 0.5), "foot": (0.2, 0.3)},
+    "m2d-3link": {"torso": (2.0, 2.0), **_KNEE_LEG},
+    "m2d-4link": {"torso": (2.0, 2.0), **_KNEE_LEG, **_FOOT},
+    "b2d-3link-balance": {"torso": (2.0, 2.0), "left_leg": (1.0, 1.2), "right_leg": (1.0, 1.0)},
+    "b2d-3link-walk": {"torso": (2.0, 2.0), **_legs(leg=(0.5, 0.5))},
+    "b2d-5link": {"torso": (2.0, 2.0), **_legs(**_KNEE_LEG)},
+    "b2d-7link": {"torso": (2.0, 2.0), **_legs(**_KNEE_LEG, **_FOOT)},
 }
+SETS = {body.name: body for body in all_parameter_sets()}
 
 
-@pytest.mark.parametrize("key", sorted(BODIES))
-def test_shipped_urdf_is_the_generator_output(key):
-    assert urdf_path(key).read_text() == body_urdf(BODIES[key]), "regenerate: python -m bipeds.urdf.generate"
+def test_every_parameter_set_has_its_thesis_table():
+    assert sorted(SETS) == sorted(THESIS_TABLES)
+
+
+@pytest.mark.parametrize("name", sorted(SETS))
+def test_shipped_urdf_is_the_generator_output(name):
+    assert urdf_path(name).read_text() == body_urdf(SETS[name]), "regenerate: python -m bipeds.urdf.generate"
 
 
 @pytest.mark.parametrize("key", sorted(THESIS_TABLES))

@@ -19,6 +19,9 @@ from tqdm import tqdm
 import bipeds.envs  # noqa: F401  (registers the ids)
 
 
+GAIT_KEYS = ("step_count", "step_length", "step_frequency", "stance_fraction", "double_support_fraction")
+
+
 @dataclass
 class Trajectory:
     """Per-step record of one episode, for plots and image sequences."""
@@ -51,6 +54,7 @@ class EpisodeMetrics:
     cost_of_transport: float | None  # energy / (m g distance)
     peak_torque: float  # N m
     reward: float = 0.0  # the episode's return (``return`` in saved results)
+    gait: dict | None = None  # walk-type tasks: step count, length, frequency, phase fractions (envs.gait)
 
 
 def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_every: int = 0):
@@ -67,10 +71,13 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
     balanced_since = 0.0 if info["balanced"] else None
     x0 = float(info["com"][0])
     terminated = truncated = False
+    last_walk = info if "speed_error" in info else None
     while not (terminated or truncated):
         action, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
         start = np.zeros(1, dtype=bool)
         obs, reward, terminated, truncated, info = env.step(action)
+        if "speed_error" in info:
+            last_walk = info
         total += reward
         length += 1
         rates = np.asarray(obs[n:2 * n], dtype=float)[torque_columns]
@@ -99,10 +106,11 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
         time_to_balance=balanced_since if info["is_success"] else None,
         final_posture_error=float(abs(info["link_angles"][0] - math.pi / 2)),
         distance=distance, mean_speed=distance / duration if duration else 0.0,
-        speed_error=None if target_speed is None else abs(distance / duration - target_speed),
+        speed_error=(abs(float(last_walk["speed_error"])) if last_walk else None) if target_speed is not None else None,
         energy=energy,
         cost_of_transport=energy / (weight * abs(distance)) if abs(distance) > 0.05 else None,
         peak_torque=peak, reward=total,
+        gait={k: float(last_walk[k]) for k in GAIT_KEYS} if last_walk else None,
     )
     return metrics, trajectory
 

@@ -1,0 +1,191 @@
+"""The planar bipeds: their tasks, terrain, gait measurement and reference policies."""
+
+import numpy as np
+import pytest
+
+import bipeds
+from bipeds.baselines import reference_policy
+from bipeds.baselines.biped_balance import virtual_leg
+from bipeds.baselines.lqr import balance_gains
+from bipeds.envs.gait import GaitTracker
+from bipeds.envs.tasks import free_leg_pose
+from bipeds.envs.terrain import Stairs
+from bipeds.train.evaluate import run_episode
+from bipeds.urdf.parameters import BODIES, body_parameters
+
+BIPEDS = ["b2d-3link", "b2d-5link", "b2d-7link"]
+
+# 6.2.2, one foot: rows stance hip, stance knee, free hip, free knee; columns angle, rate of
+# body, stance thigh, stance shank, free thigh, free shank
+PRINTED_5LINK = np.array([
+    [127.97, 66.68, 116.19, 41.62, 121.21, 42.84, -16.87, -4.96, -5.09, -1.29],
+    [94.28, 48.83, 65.48, 28.54, 110.13, 34.14, -13.52, -3.92, -4.20, -1.06],
+    [-57.80, -26.08, -33.06, -13.58, -32.96, -13.84, 12.59, 4.10, 3.19, 1.03],
+    [-15.55, -7.31, -10.16, -4.08, -10.82, -4.25, -1.29, -0.46, 6.17, 2.19]])
+# 6.2.1, one foot: rows stance hip, free hip; columns body, stance leg, free leg
+PRINTED_3LINK = np.array([[142.2384, 74.2949, 262.3081, 93.6629, -26.2542, -7.3949],
+                          [-42.8502, -17.7686, -33.3468, -15.9976, 15.1722, 3.7510]])
+
+
+def thesis_order(gains, links, inputs):
+    columns = [gains.model.states.index(f"{kind}_{link}") for link in links for kind in ("theta", "dtheta")]
+    rows = [gains.model.inputs.index(j) for j in inputs]
+    return gains.K[np.ix_(rows, columns)]
+
+
+def test_one_foot_gains_of_the_5link_match_the_printed_ones():
+    K = thesis_order(balance_gains(BODIES["b2d-5link"]),
+                     ["torso", "left_thigh", "left_shank", "right_thigh", "right_shank"],
+                     ["left_hip", "left_knee", "right_hip", "right_knee"])
+    relative = np.abs(K - PRINTED_5LINK) / np.abs(PRINTED_5LINK)
+    assert np.median(relative) < 0.06 and relative.max() < 0.30
+
+
+def test_one_foot_gains_of_the_3link_match_with_two_1m_legs():
+    """6.2.1's printed K comes from two 1.0 m legs (Table 6.7 lists the stance leg at 1.2 m)."""
+    params = body_parameters("b2d-3link", "balance").with_changes(lengths={"left_leg": 1.0})
+    K = thesis_order(balance_gains(params), ["torso", "left_leg", "right_leg"], ["left_hip", "right_hip"])
+    assert np.allclose(K[0], PRINTED_3LINK[0], rtol=0.06)
+    assert np.allclose(K[1], PRINTED_3LINK[1], rtol=0.3)
+
+
+def test_virtual_leg_sums_the_pair():
+    virtual = virtual_leg(BODIES["b2d-7link"])
+    assert [s.name for s in virtual.segments] == ["torso", "thigh", "shank", "foot"]
+    assert virtual.segment("thigh").mass == 1.0 and virtual.segment("foot").mass == pytest.approx(0.4)
+    assert virtual.pinned_at == "ankle" and {p.name for p in virtual.pads} == {"heel_pad", "toe_pad"}
+
+
+def test_one_foot_equilibrium_puts_the_centre_of_mass_over_the_foot():
+    params = BODIES["b2d-5link"]
+    angles, _ = free_leg_pose(params)
+    model = balance_gains(params, free_pose=tuple(sorted(angles.items()))).model
+    assert model.equilibrium["right_thigh"] == pytest.approx(angles["right_thigh"])
+    assert model.equilibrium["left_thigh"] != pytest.approx(-np.pi / 2)  # the stance leg leans
+    assert np.abs(model.u0).max() > 0.1  # holding the lifted leg takes torque
+
+
+@pytest.mark.parametrize("body", BIPEDS)
+@pytest.mark.parametrize("kwargs", [{"support": "double"}, {"support": "single"}],
+                         ids=["both-feet", "one-foot"])
+def test_reference_balances_pushed_bipeds(body, kwargs):
+    env = bipeds.make(body, "balance", **kwargs)
+    try:
+        for seed in (0, 1):
+            metrics, _ = run_episode(env, reference_policy(env), seed)
+            assert metrics.is_success, (body, kwargs, seed, metrics.termination_reason)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("body", BIPEDS)
+def test_reference_lands_the_thesis_drops(body):
+    """Tables 6.8, 6.10, 6.12 (the 7-link's launched at 1 m/s forward, 2 m/s up)."""
+    env = bipeds.make(body, "drop", scenario="thesis")
+    try:
+        metrics, _ = run_episode(env, reference_policy(env), 0)
+        assert metrics.is_success, metrics.termination_reason
+    finally:
+        env.close()
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: the walking state machine steps but runs away in speed and "
+                   "pitches the body forward within ~3 s (see the issue note)")
+def test_reference_walks_the_5link():
+    env = bipeds.make("b2d-5link", "walk", scenario="still")
+    try:
+        metrics, _ = run_episode(env, reference_policy(env), 0)
+        assert metrics.is_success
+    finally:
+        env.close()
+
+
+def test_walk_reports_gait_and_speed():
+    env = bipeds.make("b2d-5link", "walk", target_speed=0.6, speed_change=(5.0, 0.8))
+    try:
+        _, info = env.reset(seed=0)
+        for _ in range(30):
+            _, reward, _, _, info = env.step(np.zeros(env.action_space.shape))
+        for key in ("step_count", "step_length", "step_frequency", "speed", "speed_error", "distance",
+                    "stance_fraction", "double_support_fraction"):
+            assert key in info
+        assert info["target_speed"] == 0.6
+        assert reward == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward_")))
+        assert env.unwrapped.task.command(6.0) == 0.8
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"target_speed": 3.0}, "target_speed"), ({"distance": 15.0}, "distance"),
+    ({"speed_change": (1.0,)}, "speed_change")])
+def test_walk_rejects_bad_parameters(kwargs, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        bipeds.make("b2d-5link", "walk", **kwargs)
+
+
+def test_task_body_mismatches_are_named():
+    with pytest.raises(ValueError, match="support"):
+        bipeds.make("m2d-2link", "balance", support="double")
+    with pytest.raises(ValueError, match="task must be one of"):
+        bipeds.make("m2d-2link", "walk")
+    with pytest.raises(ValueError, match="variant"):
+        bipeds.make("b2d-5link", "balance", variant="walk")
+    with pytest.raises(ValueError, match="direction"):
+        bipeds.make("b2d-5link", "stairs", direction="sideways")
+
+
+def test_b2d_3link_variants_follow_the_task():
+    for task, name in (("balance", "b2d-3link-balance"), ("walk", "b2d-3link-walk")):
+        env = bipeds.make("b2d-3link", task)
+        assert env.unwrapped.params.name == name
+        env.close()
+    env = bipeds.make("b2d-3link", "balance", variant="walk")
+    assert env.unwrapped.params.segment("left_leg").length == 0.5
+    env.close()
+
+
+@pytest.mark.parametrize("direction, sign", [("down", -1.0), ("up", 1.0)])
+def test_stairs_are_where_the_terrain_says(direction, sign):
+    env = bipeds.make("b2d-5link", "stairs", direction=direction, rise=0.08, run=0.4, steps=3)
+    try:
+        env.reset(seed=0)
+        terrain = env.unwrapped.terrain
+        client = env.unwrapped._client
+        assert terrain.height(0.0) == 0.0  # the landing the biped stands on
+        for x, height in ((0.7, 0.08), (1.2, 0.16), (1.7, 0.24), (4.0, 0.24)):
+            assert terrain.height(x) == pytest.approx(sign * height)
+            hit = client.rayTest([x, 0.0, 5.0], [x, 0.0, -5.0])[0]
+            assert hit[0] == terrain.id and hit[3][2] == pytest.approx(sign * height, abs=1e-6)
+    finally:
+        env.close()
+
+
+def test_stairs_geometry():
+    flight = Stairs("down", 0.1, 0.5, 4, start=1.0)
+    assert flight.end == 3.0
+    assert [flight.height(x) for x in (0.9, 1.1, 2.9, 3.5)] == pytest.approx([0.0, -0.1, -0.4, -0.4])
+
+
+def test_gait_tracker_counts_steps_and_phases():
+    tracker = GaitTracker(("left_foot_pad", "right_foot_pad"), ("left", "right"))
+    dt, time = 0.01, 0.0
+    positions = np.zeros((2, 2))
+    # 0.3 s left stance / right swing, 0.1 s double support, alternating; each touchdown 0.3 m further
+    pattern = [(1, 0)] * 30 + [(1, 1)] * 10 + [(0, 1)] * 30 + [(1, 1)] * 10
+    x = 0.0
+    for cycle in range(3):
+        for left, right in pattern:
+            previous = tracker._stance[:]
+            if (left and not previous[0]) or (right and not previous[1]):
+                x += 0.3
+                positions[:, 0] = x
+            tracker.update(time, dt, np.array([left, right], bool), positions)
+            time += dt
+    metrics = tracker.metrics()
+    assert metrics["step_count"] == 6
+    assert metrics["step_length"] == pytest.approx(0.3)
+    assert metrics["step_frequency"] == pytest.approx(2.5, rel=0.02)
+    # measured from the first touchdown (t = 0.3 s) to the end (2.4 s): six double supports, five singles
+    assert metrics["double_support_fraction"] == pytest.approx(0.6 / 2.1, abs=0.01)
+    assert metrics["stance_fraction"] == pytest.approx((2 * 0.6 + 1.5) / (2 * 2.1), abs=0.01)
