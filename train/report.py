@@ -128,7 +128,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
         if body.startswith("b") and task == "balance":
             scenarios.append(("random, one foot", {"scenario": "random", "support": "single"},
                               list(range(seed, seed + episodes))))
-        named = NAMED_SCENARIOS["drop" if body.startswith("m") and task == "incline" else task]
+        named = NAMED_SCENARIOS["walk" if body.startswith("b") and task in WALKING_TASKS else task]
         scenarios += [(name, {"scenario": name}, [seed]) for name in named]
         for label, kwargs, seeds in scenarios:
             result = evaluate(eid, reference_policy, seeds, kwargs, progress=False)
