@@ -20,7 +20,7 @@ def reference_policy(env):
         return WalkingReference.for_env(env)
     single = task == "balance" and base.task.support == "single"
     policy = SingleSupportReference if single else DoubleSupportReference
-    return policy(base.params, base.observation_names, base.torque_joint_names, base.dt)
+    return policy(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt)
 
 
 __all__ = ["BalanceGains", "DoubleSupportReference", "MonopedReference", "SingleSupportReference",

@@ -27,7 +27,7 @@ from bipeds.baselines.lqr import balance_gains
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.servo import capped_gains, joint_inertias
 from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.envs.tasks import free_leg_pose
+from bipeds.envs.tasks import free_leg_pose, level_extensions
 from bipeds.urdf.parameters import EXTENSION_RANGE, BodyParameters
 
 MATCHING_MONOPED = {"b2d-3link": "m2d-2link", "b2d-5link": "m2d-3link", "b2d-7link": "m2d-4link"}
@@ -61,7 +61,13 @@ def virtual_leg(params: BodyParameters) -> BodyParameters:
                    pinned_at=plain(params.pinned_at), description=f"virtual leg of {params.name}")
 
 
-class _ObservationLayout:
+def one_foot_gains(params: BodyParameters, dt: float | None = None):
+    """LQR gains on the left foot with the right leg held as ``balance(support="single")`` lifts it."""
+    angles, _ = free_leg_pose(params)
+    return balance_gains(params, dt, free_pose=tuple(sorted(angles.items())))
+
+
+class ObservationLayout:
     """Where each joint's angle and rate and each pad's contact flag sit in an observation."""
 
     def __init__(self, observation_names):
@@ -77,9 +83,10 @@ class _ObservationLayout:
 class DoubleSupportReference:
     """Virtual-leg landing and balance on both feet (see module docstring)."""
 
-    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, dt: float):
-        self.layout = _ObservationLayout(observation_names)
+    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float):
+        self.layout = ObservationLayout(observation_names)
         self.torque_joint_names = tuple(torque_joint_names)
+        self._torque_limits = np.asarray(torque_limits, dtype=float)
         self.virtual = virtual_leg(params)
         joints = [j for j in self.layout.joints if not j.startswith("right_")]
         virtual_joints = tuple(j.removeprefix("left_") for j in joints)
@@ -95,19 +102,16 @@ class DoubleSupportReference:
                        for j in joints]
         self._pad_pairs = [[self.layout.pads.index(f"{side}_{p.name}") for side in ("left", "right")]
                            for p in self.virtual.pads]
-        self._torque_limits = np.array([params.segment(next(s.name for s in params.segments if s.joint == j))
-                                        .torque_limit for j in self.torque_joint_names])
         self._torque_columns = [index[j] for j in self.torque_joint_names]
         inertia = joint_inertias(PlanarKinematics(params, self.layout.joints),
                                  np.zeros(self.layout.n))
         self._pairing = [capped_gains(*PAIRING_GAINS, inertia[j], dt) for j in self.torque_joint_names]
         self._virtual_row = [virtual_torques.index(j.split("_", 1)[1]) for j in self.torque_joint_names]
         self._mean_columns = [self._pairs[joints.index("left_" + j.split("_", 1)[1])] for j in self.torque_joint_names]
-        extensions = [s for s in params.segments if s.kind == "prismatic"]
-        lengths = {s.name: params.segment(s.parent).length for s in extensions}
-        mean_length = np.mean(list(lengths.values())) if lengths else 0.0
-        # each extension makes up its leg's difference from the virtual leg's length
-        self._strokes = np.array([(mean_length - lengths[s.name]) / EXTENSION_RANGE[1] for s in extensions])
+        # each extension makes up its leg's difference from the virtual leg's (mean) length
+        level = level_extensions(params)
+        self._strokes = np.array([level[s.name] / EXTENSION_RANGE[1] for s in params.segments
+                                  if s.kind == "prismatic"])
 
     def reset(self) -> None:
         self.monoped.reset()
@@ -138,17 +142,16 @@ class DoubleSupportReference:
 class SingleSupportReference:
     """LQR on the left foot with the right leg free (see module docstring)."""
 
-    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, dt: float):
-        self.layout = _ObservationLayout(observation_names)
+    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float):
+        self.layout = ObservationLayout(observation_names)
         self.kin = PlanarKinematics(params, self.layout.joints)
-        angles, extensions = free_leg_pose(params)
-        self.gains = balance_gains(params, dt, free_pose=tuple(sorted(angles.items())))
+        _, extensions = free_leg_pose(params)
+        self.gains = one_foot_gains(params, dt)
         model = self.gains.model
         self.torque_joint_names = tuple(torque_joint_names)
         self._rows = [self.torque_joint_names.index(j) for j in model.inputs]
         self._x0 = np.array([v for link in model.links for v in (model.equilibrium[link], 0.0)])
-        self._limits = np.array([next(s.torque_limit for s in params.segments if s.joint == j)
-                                 for j in self.torque_joint_names])
+        self._limits = np.asarray(torque_limits, dtype=float)
         inertia = joint_inertias(self.kin, np.zeros(self.layout.n))
         self._free_feet = [(self.torque_joint_names.index(s.joint), s.name, capped_gains(*FREE_FOOT_GAINS,
                             inertia[s.joint], dt)) for s in params.segments

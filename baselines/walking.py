@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bipeds.baselines.biped_balance import ObservationLayout
 from bipeds.baselines.servo import capped_gains, joint_inertias
 from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import GRAVITY, BodyParameters
@@ -78,17 +79,15 @@ class Phase:
 class WalkingReference:
     """``predict(obs) -> (action, state)``: the walking state machine (module docstring)."""
 
-    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, dt: float,
+    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
                  target_speed):
         self.params, self.dt = params, dt
         self.target_speed = target_speed  # callable time -> m/s (the task's command)
-        self.joint_names = tuple(n[2:] for n in observation_names if n.startswith("q_"))
-        self.pad_names = tuple(n[8:] for n in observation_names if n.startswith("contact_"))
-        self.n = len(self.joint_names)
+        self.layout = ObservationLayout(observation_names)
+        self.joint_names, self.n = self.layout.joints, self.layout.n
         self.kin = PlanarKinematics(params, self.joint_names)
         self.torque_joint_names = tuple(torque_joint_names)
-        self._limits = np.array([next(s.torque_limit for s in params.segments if s.joint == j)
-                                 for j in self.torque_joint_names])
+        self._limits = np.asarray(torque_limits, dtype=float)
         self._extensions = [s for s in params.segments if s.kind == "prismatic"]
         inertia = joint_inertias(self.kin, np.zeros(self.n))
         table = THESIS_WALKING_GAINS[params.key]
@@ -101,7 +100,7 @@ class WalkingReference:
         self.body_gains, self.stance_gains = table["body"], table["stance"]
         self.leg_length = sum(s.length for s in params.segments
                               if s.name.startswith("left_") and s.angle != 0.0)
-        self._pad_rows = {side: [k for k, n in enumerate(self.pad_names) if n.startswith(side + "_")]
+        self._pad_rows = {side: [k for k, n in enumerate(self.layout.pads) if n.startswith(side + "_")]
                           for side in params.legs}
         # the leg link whose absolute angle the hip servo sets: the thigh, or the whole leg
         links = {s.name for s in params.segments}
@@ -112,7 +111,8 @@ class WalkingReference:
     @classmethod
     def for_env(cls, env) -> "WalkingReference":
         base = env.unwrapped
-        return cls(base.params, base.observation_names, base.torque_joint_names, base.dt, base.task.command)
+        return cls(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt,
+                   base.task.command)
 
     def reset(self) -> None:
         self._time = 0.0
@@ -128,7 +128,7 @@ class WalkingReference:
 
     # -- the state machine ----------------------------------------------------------
     def _act(self, obs: np.ndarray) -> np.ndarray:
-        q, qd, contact = obs[: self.n], obs[self.n: 2 * self.n], obs[2 * self.n:] > 0.5
+        q, qd, contact = self.layout.split(obs)
         frames = self.kin.frames(q, qd)
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
         self.cg_height = float(cg[1]) - float(q[1]) + self.leg_length  # above the feet

@@ -62,7 +62,7 @@ class Walk(Task):
         slowest = min(self.target_speed, speed_change[1] if speed_change else math.inf)
         if STARTUP_TIME + self.distance / (slowest * (1 - SPEED_TOLERANCE)) > self.duration:
             raise ValueError(f"distance {self.distance} m at {slowest} m/s does not fit the {self.duration} s "
-                             f"episode; choose distance <= {(self.duration - STARTUP_TIME) * slowest * 0.75:.2f} m")
+                             f"episode; choose distance <= {(self.duration - STARTUP_TIME) * slowest * (1 - SPEED_TOLERANCE):.2f} m")
         self.gait = None
 
     def bind(self, params) -> None:

@@ -5,7 +5,7 @@ import pytest
 
 import bipeds
 from bipeds.baselines import reference_policy
-from bipeds.baselines.biped_balance import virtual_leg
+from bipeds.baselines.biped_balance import one_foot_gains, virtual_leg
 from bipeds.baselines.lqr import balance_gains
 from bipeds.envs.gait import GaitTracker
 from bipeds.envs.tasks import free_leg_pose
@@ -59,7 +59,7 @@ def test_virtual_leg_sums_the_pair():
 def test_one_foot_equilibrium_puts_the_centre_of_mass_over_the_foot():
     params = BODIES["b2d-5link"]
     angles, _ = free_leg_pose(params)
-    model = balance_gains(params, free_pose=tuple(sorted(angles.items()))).model
+    model = one_foot_gains(params).model
     assert model.equilibrium["right_thigh"] == pytest.approx(angles["right_thigh"])
     assert model.equilibrium["left_thigh"] != pytest.approx(-np.pi / 2)  # the stance leg leans
     assert np.abs(model.u0).max() > 0.1  # holding the lifted leg takes torque

@@ -97,7 +97,6 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
             if frame_every and (length - 1) % frame_every == 0:
                 trajectory.frames.append(env.render())
     duration = length * base.dt
-    target_speed = getattr(base.task, "target_speed", None)
     distance = float(info["com"][0]) - x0
     weight = base.body.total_mass * 9.81
     metrics = EpisodeMetrics(
@@ -106,7 +105,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
         time_to_balance=balanced_since if info["is_success"] else None,
         final_posture_error=float(abs(info["link_angles"][0] - math.pi / 2)),
         distance=distance, mean_speed=distance / duration if duration else 0.0,
-        speed_error=(abs(float(last_walk["speed_error"])) if last_walk else None) if target_speed is not None else None,
+        speed_error=abs(float(last_walk["speed_error"])) if last_walk else None,
         energy=energy,
         cost_of_transport=energy / (weight * abs(distance)) if abs(distance) > 0.05 else None,
         peak_torque=peak, reward=total,

@@ -18,8 +18,8 @@ import numpy as np
 from tqdm import tqdm
 
 from bipeds.baselines import balance_gains, reference_policy
+from bipeds.baselines.biped_balance import one_foot_gains
 from bipeds.envs.registry import BODY_TASKS, env_id
-from bipeds.envs.tasks import free_leg_pose
 from bipeds.train.evaluate import evaluate, save
 from bipeds.train.plots import episode_media
 from bipeds.urdf.parameters import body_parameters
@@ -64,10 +64,7 @@ def walk_cells(result: dict) -> str:
 
 def design_gains(params):
     """The balance design the report prints: the monoped's, or a biped's one-foot LQR."""
-    if not params.legs:
-        return balance_gains(params)
-    angles, _ = free_leg_pose(params)
-    return balance_gains(params, free_pose=tuple(sorted(angles.items())))
+    return one_foot_gains(params) if params.legs else balance_gains(params)
 
 
 def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
