@@ -26,18 +26,14 @@ that equilibrium needs the static torques ``u0``, part of the model.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
 from scipy.optimize import brentq
-from pybullet_utils import bullet_client
 
+from bipeds.baselines.dynamics import BodyDynamics
 from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.urdf.generate import body_urdf
-from bipeds.urdf.parameters import GRAVITY, BodyParameters
+from bipeds.urdf.parameters import BodyParameters
 
 STEP = 1e-5  # rad, central-difference step
 
@@ -91,22 +87,9 @@ def pinned_model(params: BodyParameters, free_pose: tuple = ()) -> LinearModel:
 
     ``free_pose``: (link, absolute angle) pairs placing the free leg's links.
     """
-    client = bullet_client.BulletClient(p.DIRECT)
-    handle, path = tempfile.mkstemp(suffix=".urdf")
-    try:
-        with os.fdopen(handle, "w") as f:
-            f.write(body_urdf(params))
-        robot = client.loadURDF(path, useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE)
-        client.setGravity(0.0, 0.0, -GRAVITY)
-        infos = [client.getJointInfo(robot, j) for j in range(client.getNumJoints(robot))]
-        joint_names = tuple(i[1].decode() for i in infos if i[2] != p.JOINT_FIXED)
-        return _linearise(params, joint_names, dict(free_pose),
-                          mass_matrix=lambda q: np.array(client.calculateMassMatrix(robot, list(q))),
-                          gravity=lambda q: np.array(client.calculateInverseDynamics(
-                              robot, list(q), [0.0] * len(q), [0.0] * len(q))))
-    finally:
-        os.unlink(path)
-        client.disconnect()
+    dynamics = BodyDynamics(params)
+    return _linearise(params, dynamics.joint_names, dict(free_pose), mass_matrix=dynamics.mass_matrix,
+                      gravity=lambda q: dynamics.bias(q, np.zeros(len(q))))
 
 
 def _linearise(params, joint_names, free_pose, mass_matrix, gravity) -> LinearModel:

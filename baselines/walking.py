@@ -1,32 +1,37 @@
-"""The walking state machine of thesis 5.7 / Fig 5.7 over PD joint servos.
+"""The walking state machine of thesis 5.7 / Fig 5.7, its goals servoed by computed torque.
 
-Regions and phases (Fig 5.7): *double support* (the new stance leg
-loading, the old one unloading) and *single support* (the stance leg
-carrying the body while the other leg swings: *swing*, the knee folded or
-the extension retracted for clearance, then *extension*, the leg reaching
-for its touchdown point).  A phase ends on an event: a touchdown of the
-swing foot (single -> double, the legs swap roles) or ``DOUBLE_SUPPORT_TIME``
-spent in double support (-> single), or the swing thigh coming within
-``EXTEND_MARGIN`` of its touchdown angle (swing -> extension).
+Regions and phases (Fig 5.7): *double support* (the new stance leg loading,
+the old one unloading) and *single support* (the stance leg carrying the
+body while the other leg swings: *swing*, the knee folded or the extension
+retracted for clearance, then *extension*, the leg reaching for its
+touchdown point).  A phase ends on an event: a touchdown of the swing foot
+(single -> double, the legs swap roles), ``DOUBLE_SUPPORT_TIME`` spent in
+double support (-> single), ``FOLD_TIME`` spent folded (swing -> extension).
 
-The servos are eqs 5.21-5.25 with the gains of Tables 6.15, 6.17, 6.19
-(capped for the control period, :mod:`bipeds.baselines.servo`):
+Goals chosen by the state machine (the regulator method of 5.7.3):
 
-* stance hip ``M1 = tau_body + tau_stance``: ``tau_body`` holds the body link
-  at its goal lean; ``tau_stance`` sweeps the stance leg backward at the
-  angular rate that moves the hip at the commanded speed (5.7: "swept
-  backward at a rate that maintains a constant composite CG velocity");
-  the swing hip's reaction on the body is cancelled;
-* swing hip ``M2 = tau_swing`` servos the swing leg's absolute angle onto
-  the touchdown angle of the neutral-point rule (5.7.2, Raibert):
-  the foot lands ``v T_stance / 2 + K_SPEED (v - v*)`` ahead of the hip;
-* knees: straight in stance and extension, folded in swing; ankles: the
-  swing foot held level, the stance ankle passive;
-* the body's goal lean is a linear function of the ground slope (6.3.4),
-  the slope estimated from the heights of the last two touchdowns.
+* body (eq 5.21): the body link at its lean, a linear function of the
+  ground slope (6.3.4), the slope estimated from the last two touchdowns;
+* swing leg (eq 5.23): its absolute angle onto the touchdown angle of the
+  neutral-point rule (5.7.2, after Raibert): the foot lands
+  ``v sqrt(h / g) + K_SPEED (v - v*)`` ahead of the centre of mass (the
+  point where the CG speed stays constant, moved to correct the speed);
+* knees straight in stance and extension, folded in swing; a swing foot level
+  with the ground; the stance leg is not servoed: it is swept by the body
+  falling over it (5.7: "the stance phase ... providing most of the input
+  energy"), so v = L_step f_step (5.20) follows from the placement.
 
-Step frequency and length follow from v = L_step f_step (5.20).  The
-policy senses only through the observation.
+The servos (eqs 5.21-5.25) are written as desired accelerations of those
+outputs, ``y_dd* = w^2 (y* - y) - 2 w y_d``, and the joint torques that
+produce them are solved from the body's dynamics with the stance foot held
+on the ground (:mod:`bipeds.baselines.dynamics`; computed torque).  This
+departs from the thesis' independent PD torques (Tables 6.15, 6.17, 6.19):
+on PyBullet at the 120 Hz control rate those gains let the 2 m body pitch
+forward and fall within 2-4 s on all three bodies (measured), because the
+stance hip torque that holds the body pitch also rotates the light stance
+leg; solving for the torques with the coupling included removes that.
+
+The policy senses only through the observation.
 """
 
 from __future__ import annotations
@@ -37,27 +42,21 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bipeds.baselines.biped_balance import ObservationLayout
-from bipeds.baselines.servo import capped_gains, joint_inertias
+from bipeds.baselines.dynamics import BodyDynamics
 from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.urdf.parameters import GRAVITY, BodyParameters
+from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
 
-# Tables 6.15 (3-link), 6.17 (5-link), 6.19 (7-link): (Kp, Kd) per servo
-THESIS_WALKING_GAINS = {
-    "b2d-3link": {"body": (60.0, 8.0), "stance": (30.0, 8.0), "swing": (30.0, 8.0)},
-    "b2d-5link": {"body": (60.0, 8.0), "stance": (30.0, 8.0), "swing": (30.0, 8.0), "knee": (70.0, 5.0)},
-    "b2d-7link": {"body": (60.0, 8.0), "stance": (50.0, 8.0), "swing": (50.0, 8.0), "knee": (50.0, 4.0),
-                  "foot": (40.0, 4.0)},
-}
-DOUBLE_SUPPORT_TIME = 0.08  # s the legs share the load before the rear one lifts
-EXTEND_MARGIN = 0.15  # rad short of its touchdown angle at which the swing leg extends
-MAX_SWING_TIME = 0.6  # s after which the swing leg extends regardless
-FOLD_TIME = 0.15  # s the swing leg stays folded at least (clearance)
+BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0}  # rad/s, critically damped
+DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
+SWING_TIME = 0.35  # s the swing leg takes from liftoff to its touchdown angle
 MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
 K_SPEED = 0.2  # s, foot placement per m/s of speed error (5.7.2)
-MAX_REACH = 0.45  # fraction of the leg length a foot may land ahead of / behind the hip
-KNEE_FOLD = 0.9  # rad the swing knee folds
+MAX_REACH = 0.45  # fraction of the leg length a foot may land ahead of / behind the CG
+KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
+STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
+UNLOAD_WEIGHT = 1.0  # weight of the unloading goal (N) against the output accelerations (rad/s^2)
+DAMPING = 1e-3  # weight of the penalty on the computed-torque unknowns
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
-SWEEP_LIMIT = 0.0  # m/s the stance sweep may differ from the present speed
 
 
 @dataclass
@@ -67,8 +66,8 @@ class Phase:
     stance: str = "left"
     double: bool = True
     time: float = 0.0
-    stance_time: float = 0.4  # s the last single support lasted (neutral-point rule)
     touchdowns: list = field(default_factory=list)  # (x, z) of recent touchdown feet
+    liftoff_angle: float = -math.pi / 2  # absolute angle of the swing thigh when single support began
     lifted: bool = False  # the swing foot has left the ground in this single support
 
     @property
@@ -85,26 +84,29 @@ class WalkingReference:
         self.target_speed = target_speed  # callable time -> m/s (the task's command)
         self.layout = ObservationLayout(observation_names)
         self.joint_names, self.n = self.layout.joints, self.layout.n
+        self.dynamics = BodyDynamics(params)
+        if self.dynamics.joint_names != self.joint_names:
+            raise ValueError(f"observation joints {self.joint_names} differ from the URDF's "
+                             f"{self.dynamics.joint_names}")
         self.kin = PlanarKinematics(params, self.joint_names)
         self.torque_joint_names = tuple(torque_joint_names)
         self._limits = np.asarray(torque_limits, dtype=float)
         self._extensions = [s for s in params.segments if s.kind == "prismatic"]
-        inertia = joint_inertias(self.kin, np.zeros(self.n))
-        table = THESIS_WALKING_GAINS[params.key]
-        self.gains = {}
-        for side in params.legs:
-            for servo, joint in (("swing", "hip"), ("knee", "knee"), ("foot", "ankle")):
-                name = f"{side}_{joint}"
-                if servo in table and name in inertia:
-                    self.gains[name] = capped_gains(*table[servo], inertia[name], dt)
-        self.body_gains, self.stance_gains = table["body"], table["stance"]
-        self.leg_length = sum(s.length for s in params.segments
-                              if s.name.startswith("left_") and s.angle != 0.0)
-        self._pad_rows = {side: [k for k, n in enumerate(self.layout.pads) if n.startswith(side + "_")]
-                          for side in params.legs}
-        # the leg link whose absolute angle the hip servo sets: the thigh, or the whole leg
+        actuated = list(self.torque_joint_names) + [s.joint for s in self._extensions]
+        self._S = np.zeros((self.n, len(actuated)))
+        for k, joint in enumerate(actuated):
+            self._S[self.joint_names.index(joint), k] = 1.0
+        # each link's absolute angle is linear in q: its row of unit-rate responses
+        zero = np.zeros(self.n)
+        self._angle_rows = {s.name: np.array([self.kin.frames(zero, e)[s.name][5] for e in np.eye(self.n)])
+                            for s in params.segments}
+        self._pads = {side: [pad for pad in params.pads if pad.name.startswith(side + "_")] for side in params.legs}
+        self._pad_rows = {side: [self.layout.pads.index(pad.name) for pad in pads]
+                          for side, pads in self._pads.items()}
         links = {s.name for s in params.segments}
+        # the leg link whose absolute angle the hip servo sets: the thigh, or the whole leg
         self._thigh = {side: f"{side}_thigh" if f"{side}_thigh" in links else f"{side}_leg" for side in params.legs}
+        self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
         self._time = 0.0
         self._phase = Phase()
 
@@ -130,26 +132,29 @@ class WalkingReference:
     def _act(self, obs: np.ndarray) -> np.ndarray:
         q, qd, contact = self.layout.split(obs)
         frames = self.kin.frames(q, qd)
-        cg, cg_velocity = self.kin.center_of_mass(q, qd)
-        self.cg_height = float(cg[1]) - float(q[1]) + self.leg_length  # above the feet
         phase = self._phase
         phase.time += self.dt
         on_ground = {side: bool(contact[rows].any()) for side, rows in self._pad_rows.items()}
         if phase.double and phase.time >= DOUBLE_SUPPORT_TIME:
             phase.double, phase.time, phase.lifted = False, 0.0, False
+            phase.liftoff_angle = frames[self._thigh[phase.swing]][2]
         elif not phase.double and not on_ground[phase.swing]:
             phase.lifted = True
         elif not phase.double and phase.lifted and phase.time >= MIN_SWING_TIME and on_ground[phase.swing]:
-            foot = self._foot(frames, phase.swing)
-            phase.touchdowns = (phase.touchdowns + [foot])[-2:]
-            phase.stance_time = phase.time
+            phase.touchdowns = (phase.touchdowns + [self._foot(frames, phase.swing)])[-2:]
             phase.stance, phase.double, phase.time = phase.swing, True, 0.0
-        return self._servo(q, qd, frames, float(cg_velocity[0]), phase)
+        goals, strokes = self._goals(q, qd, frames, phase, False)
+        supporting = self.params.legs if phase.double else (phase.stance,)
+        supports = [pad for side in supporting for pad, row in zip(self._pads[side], self._pad_rows[side])
+                    if contact[row]]
+        unloading = {}
+        forces = self._computed_torque(q, qd, goals, supports, unloading)
+        action = np.clip(forces[: len(self.torque_joint_names)] / self._limits, -1.0, 1.0)
+        return np.concatenate([action, strokes])
 
     def _foot(self, frames, side: str) -> tuple[float, float]:
         """Position of ``side``'s foot: its pads' mean."""
-        points = [self.kin.point(frames, pad.parent, *self.params.pad_center(pad))[:2]
-                  for pad in self.params.pads if pad.name.startswith(side + "_")]
+        points = [self.kin.point(frames, pad.parent, *self.params.pad_center(pad))[:2] for pad in self._pads[side]]
         return tuple(np.mean(points, axis=0))
 
     def slope_estimate(self) -> float:
@@ -159,54 +164,89 @@ class WalkingReference:
         (x0, z0), (x1, z1) = self._phase.touchdowns
         return math.atan2(z1 - z0, x1 - x0) if abs(x1 - x0) > 0.05 else 0.0
 
-    def _servo(self, q, qd, frames, speed: float, phase: Phase) -> np.ndarray:
-        target = self.target_speed(self._time)
+    def _goals(self, q, qd, frames, phase: Phase, swing_down: bool):
+        """Desired output accelerations ``[(row, y_dd*)]`` and the extension strokes."""
         stance, swing = phase.stance, phase.swing
-        torques = dict.fromkeys(self.torque_joint_names, 0.0)
-        thigh = self._thigh
-
-        # swing hip (5.23): the leg's absolute angle onto the neutral-point touchdown angle
-        reach = speed * math.sqrt(self.cg_height / GRAVITY) + K_SPEED * (speed - target)
+        cg, cg_velocity = self.kin.center_of_mass(q, qd)
+        speed, target = float(cg_velocity[0]), self.target_speed(self._time)
+        foot_x, foot_z = self._foot(frames, stance)
+        height = max(float(cg[1]) - foot_z, 0.1)
+        reach = speed * math.sqrt(height / GRAVITY) + K_SPEED * (speed - target)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
-        touchdown_angle = -math.pi / 2 + math.asin(reach / self.leg_length)
-        if not phase.double:
-            kp, kd = self.gains[f"{swing}_hip"]
-            angle, rate = frames[thigh[swing]][2], frames[thigh[swing]][5]
-            torques[f"{swing}_hip"] = -kp * (angle - touchdown_angle) - kd * rate
+        hip_x = frames[self._thigh[swing]][0]
+        touchdown_angle = math.atan2(-height, float(cg[0]) + reach - hip_x)
+        slope = self.slope_estimate()
 
-        # stance hip (5.21, 5.22, 5.24): body lean + stance sweep, less the swing hip's reaction
-        lean = math.pi / 2 - LEAN_PER_SLOPE * self.slope_estimate()
-        kp, kd = self.body_gains
-        tau_body = kp * (frames["torso"][2] - lean) + kd * frames["torso"][5]
-        sweep = float(np.clip(target, speed - SWEEP_LIMIT, speed + SWEEP_LIMIT))
-        leg_rate = frames[thigh[stance]][5]
-        tau_stance = -self.stance_gains[1] * (leg_rate + sweep / self.leg_length)
-        supporting = [stance, swing] if phase.double else [stance]
-        for side in supporting:
-            torques[f"{side}_hip"] = (tau_body + tau_stance) / len(supporting)
-        if not phase.double:
-            torques[f"{stance}_hip"] -= torques[f"{swing}_hip"]
-
-        # knees and feet: the swing leg extends once its thigh is near the touchdown angle
-        swing_angle = frames[thigh[swing]][2]
-        extending = phase.double or phase.time > MAX_SWING_TIME or (
-            phase.time > FOLD_TIME and swing_angle > touchdown_angle - EXTEND_MARGIN)
+        goals = [self._servo("body", "torso", frames, math.pi / 2 - LEAN_PER_SLOPE * slope)]
+        progress = min(phase.time / SWING_TIME, 1.0) if not phase.double else 0.0
+        lift = math.sin(math.pi * progress)  # 0 at liftoff and touchdown, 1 at mid-swing
+        if not phase.double and not swing_down:  # the swing leg sweeps smoothly from its liftoff angle to the touchdown angle
+            start = phase.liftoff_angle
+            goal = start + (touchdown_angle - start) * progress * progress * (3 - 2 * progress)
+            goals.append(self._servo("swing", self._thigh[swing], frames, goal))
         for side in self.params.legs:
             knee = f"{side}_knee"
-            if knee in torques:
-                goal = 0.0 if side == stance or extending else -KNEE_FOLD
-                column = self.joint_names.index(knee)
-                kp, kd = self.gains[knee]
-                torques[knee] = -kp * (q[column] - goal) - kd * qd[column]
-            ankle = f"{side}_ankle"
-            if ankle in torques and (side == swing and not phase.double):
-                kp, kd = self.gains[ankle]
-                foot = frames[f"{side}_foot"]
-                torques[ankle] = -kp * (foot[2] - self.slope_estimate()) - kd * foot[5]
-        action = np.array([torques[j] for j in self.torque_joint_names]) / self._limits
+            if knee in self.joint_names and (side == stance or not (phase.double or swing_down)):
+                # stance knee slightly flexed; the swing knee folds and straightens for the touchdown
+                goal = STANCE_KNEE if side == stance else STANCE_KNEE * (1 - progress) - KNEE_FOLD * lift
+                goals.append(self._joint_servo("knee", self.joint_names.index(knee), q, qd, goal))
+        if f"{swing}_foot" in frames and not phase.double:
+            goals.append(self._servo("foot", f"{swing}_foot", frames, slope))
         strokes = []
         for seg in self._extensions:
-            side = seg.name.split("_")[0]
-            lifted = side == swing and not phase.double and not extending
-            strokes.append(-1.0 if lifted else 0.0)
-        return np.concatenate([np.clip(action, -1.0, 1.0), strokes])
+            stroke = -lift if seg.name.startswith(swing) else 0.0
+            strokes.append(stroke)
+            goals.append(self._joint_servo("extension", self.joint_names.index(seg.joint), q, qd,
+                                           stroke * EXTENSION_RANGE[1]))
+        return goals, np.array(strokes)
+
+    def _point_jacobian(self, q, pad) -> np.ndarray:
+        """2 x n: the velocity of ``pad``'s centre per unit joint rate."""
+        along, below = self.params.pad_center(pad)
+        return np.array([self.kin.point(self.kin.frames(q, e), pad.parent, along, below)[2:]
+                         for e in np.eye(self.n)]).T
+
+    def _servo(self, kind: str, link: str, frames, goal: float):
+        w = BANDWIDTH[kind]
+        return self._angle_rows[link], w * w * (goal - frames[link][2]) - 2 * w * frames[link][5]
+
+    def _joint_servo(self, kind: str, column: int, q, qd, goal: float):
+        w = BANDWIDTH[kind]
+        row = np.zeros(self.n)
+        row[column] = 1.0
+        return row, w * w * (goal - q[column]) - 2 * w * qd[column]
+
+    def _computed_torque(self, q, qd, goals, supports, unloading) -> np.ndarray:
+        """Actuator forces giving the output accelerations with the ``supports`` pads held still.
+
+        Unknowns ``[qdd, u, lambda]``: ``M qdd - S u - J' lambda = -h``,
+        ``J qdd = -Jd qd``, ``C qdd = y_dd*`` and, for each ``unloading``
+        support index, its normal force at the given value; solved in damped
+        least squares.
+        """
+        n, m = self.n, self._S.shape[1]
+        jacobians, drifts = [], []
+        frames = self.kin.frames(q, qd)
+        ahead = self.kin.frames(q + 1e-6 * qd, qd)
+        for pad in supports:
+            along, below = self.params.pad_center(pad)
+            jacobians.append(self._point_jacobian(q, pad))
+            now = np.array(self.kin.point(frames, pad.parent, along, below)[2:])
+            drifts.append((np.array(self.kin.point(ahead, pad.parent, along, below)[2:]) - now) / 1e-6)
+        J = np.vstack(jacobians) if jacobians else np.zeros((0, n))
+        c = J.shape[0]
+        C = np.array([row for row, _ in goals])
+        rows = [np.hstack([self.dynamics.mass_matrix(q), -self._S, -J.T]),
+                np.hstack([J, np.zeros((c, m + c))]),
+                np.hstack([C, np.zeros((len(goals), m + c))])]
+        for k in unloading:
+            row = np.zeros(n + m + c)
+            row[n + m + 2 * k + 1] = UNLOAD_WEIGHT
+            rows.append(row[None])
+        rhs = np.concatenate([-self.dynamics.bias(q, qd), -np.concatenate(drifts) if drifts else [],
+                              [value for _, value in goals], UNLOAD_WEIGHT * np.array(list(unloading.values()))])
+        unknowns = n + m + c  # damped: a small penalty on every unknown keeps singular poses (straight knees) finite
+        rows.append(DAMPING * np.eye(unknowns))
+        rhs = np.concatenate([rhs, np.zeros(unknowns)])
+        solution = np.linalg.lstsq(np.vstack(rows), rhs, rcond=None)[0]
+        return solution[n:n + m]
