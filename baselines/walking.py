@@ -48,15 +48,62 @@ from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
 
 BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0}  # rad/s, critically damped
 DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
-SWING_TIME = 0.35  # s the swing leg takes from liftoff to its touchdown angle
+CLEARANCE = 0.08  # m the swing foot rises above the line from liftoff to touchdown
+REACH_DOWN = 0.3  # m per unit of swing phase the foot keeps reaching down after its touchdown point
+MIN_SPAN = 0.15  # rad, the least stance-leg travel a swing phase is spread over
 MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
+NEUTRAL_FRACTION = 0.6  # of the capture point v sqrt(h / g): a foot there lets the CG vault over it
 K_SPEED = 0.2  # s, foot placement per m/s of speed error (5.7.2)
 MAX_REACH = 0.45  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
 UNLOAD_WEIGHT = 1.0  # weight of the unloading goal (N) against the output accelerations (rad/s^2)
+TORQUE_CAP = 80.0  # N m the walker uses at most per joint: an inconsistent contact guess cannot fling a leg
 DAMPING = 1e-3  # weight of the penalty on the computed-torque unknowns
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
+
+
+def tracking(kind: str, reference, value: float, rate: float) -> float:
+    """Desired acceleration: the reference's, plus a critically damped servo at ``BANDWIDTH[kind]``."""
+    w = BANDWIDTH[kind]
+    goal, goal_rate, goal_acceleration = reference
+    return goal_acceleration + w * w * (goal - value) + 2 * w * (goal_rate - rate)
+
+
+@dataclass(frozen=True)
+class Leg:
+    """A leg's chain for the swing inverse kinematics: hip -> ``upper`` (thigh or whole leg) ->
+    ``lower`` (shank, or None for a leg with an extension) -> its end point (pad centre or ankle)."""
+
+    upper: str
+    upper_length: float
+    lower: str | None
+    lower_length: float  # knee to end point, or (no knee) hip to end point at zero extension
+    end_link: str
+    end_along: float
+    knee: str | None
+    extension: str | None
+
+    def pose(self, hip, point) -> tuple[float, float]:
+        """(upper link's absolute angle, knee angle or extension stroke in m) putting the end at ``point``."""
+        dx, dz = point[0] - hip[0], point[1] - hip[1]
+        direction = math.atan2(dz, dx)
+        if self.knee is None:
+            stroke = float(np.clip(math.hypot(dx, dz) - self.lower_length, *EXTENSION_RANGE))
+            return direction, stroke
+        a, b = self.upper_length, self.lower_length
+        r = float(np.clip(math.hypot(dx, dz), abs(a - b) + 1e-3, (a + b) * 0.999))
+        knee = -math.acos(float(np.clip((r * r - a * a - b * b) / (2 * a * b), -1.0, 1.0)))  # folds backward
+        return direction - math.atan2(b * math.sin(knee), a + b * math.cos(knee)), knee
+
+
+def swing_path(s: float, start, end, clearance: float) -> np.ndarray:
+    """The swing foot's point at phase ``s``: a cubic from ``start`` to ``end`` in x, lifted by
+    ``clearance`` at mid-swing, and past s = 1 still reaching down (a lower tread, a late ground)."""
+    c = min(max(s, 0.0), 1.0)
+    x = start[0] + (end[0] - start[0]) * c * c * (3 - 2 * c)
+    z = start[1] + (end[1] - start[1]) * c + clearance * math.sin(math.pi * c) - REACH_DOWN * max(s - 1.0, 0.0)
+    return np.array([x, z])
 
 
 @dataclass
@@ -67,8 +114,10 @@ class Phase:
     double: bool = True
     time: float = 0.0
     touchdowns: list = field(default_factory=list)  # (x, z) of recent touchdown feet
-    liftoff_angle: float = -math.pi / 2  # absolute angle of the swing thigh when single support began
     lifted: bool = False  # the swing foot has left the ground in this single support
+    swing_time: float = 0.0  # s since the swing foot lifted
+    stance_angle: float = 0.0  # rad, the stance leg's hip-to-foot angle (forward of vertical) at liftoff
+    liftoff_point: tuple = (0.0, 0.0)  # (x, z) of the swing leg's end point when its foot lifted
 
     @property
     def swing(self) -> str:
@@ -106,9 +155,24 @@ class WalkingReference:
         links = {s.name for s in params.segments}
         # the leg link whose absolute angle the hip servo sets: the thigh, or the whole leg
         self._thigh = {side: f"{side}_thigh" if f"{side}_thigh" in links else f"{side}_leg" for side in params.legs}
+        self._legs = {side: self._leg(side) for side in params.legs}
         self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
         self._time = 0.0
         self._phase = Phase()
+
+    def _leg(self, side: str) -> Leg:
+        segs = [s for s in self.params.segments if s.name.startswith(side + "_") and s.kind == "revolute"
+                and s.angle != 0.0]
+        pad = self._pads[side][0]
+        knee = f"{side}_knee" if f"{side}_knee" in self.joint_names else None
+        extension = next((s for s in self.params.segments if s.kind == "prismatic" and s.name.startswith(side)), None)
+        if knee is None:
+            along, _ = self.params.pad_center(pad)
+            return Leg(segs[0].name, 0.0, None, along, pad.parent, along, None, extension.joint if extension else None)
+        thigh, shank = segs[:2]
+        has_foot = any(s.parent == shank.name for s in self.params.segments)
+        along = shank.length if has_foot else self.params.pad_center(pad)[0]
+        return Leg(thigh.name, thigh.length, shank.name, along, shank.name, along, knee, None)
 
     @classmethod
     def for_env(cls, env) -> "WalkingReference":
@@ -134,23 +198,42 @@ class WalkingReference:
         frames = self.kin.frames(q, qd)
         phase = self._phase
         phase.time += self.dt
+        phase.swing_time += self.dt
         on_ground = {side: bool(contact[rows].any()) for side, rows in self._pad_rows.items()}
         if phase.double and phase.time >= DOUBLE_SUPPORT_TIME:
             phase.double, phase.time, phase.lifted = False, 0.0, False
-            phase.liftoff_angle = frames[self._thigh[phase.swing]][2]
-        elif not phase.double and not on_ground[phase.swing]:
-            phase.lifted = True
-        elif not phase.double and phase.lifted and phase.time >= MIN_SWING_TIME and on_ground[phase.swing]:
+        elif not phase.double and not phase.lifted and not on_ground[phase.swing]:
+            phase.lifted, phase.swing_time = True, 0.0
+            phase.liftoff_point = self._end_point(frames, phase.swing)
+            phase.stance_angle = self._leg_angle(frames, phase.stance)[0]
+        elif not phase.double and phase.lifted and phase.swing_time >= MIN_SWING_TIME and on_ground[phase.swing]:
             phase.touchdowns = (phase.touchdowns + [self._foot(frames, phase.swing)])[-2:]
             phase.stance, phase.double, phase.time = phase.swing, True, 0.0
-        goals, strokes = self._goals(q, qd, frames, phase, False)
-        supporting = self.params.legs if phase.double else (phase.stance,)
+        # while the rear foot touches it is a support whose load ramps to zero (unloading, Fig 5.7)
+        rear_down = on_ground[phase.swing] and not phase.lifted
+        goals, strokes = self._goals(q, qd, frames, phase, rear_down)
+        supporting = self.params.legs if rear_down else (phase.stance,)
         supports = [pad for side in supporting for pad, row in zip(self._pads[side], self._pad_rows[side])
                     if contact[row]]
-        unloading = {}
+        ramp = max(1.0 - phase.time / DOUBLE_SUPPORT_TIME, 0.0) if phase.double else 0.0
+        share = self.kin.total_mass * GRAVITY * ramp / len(self._pads[phase.swing])
+        unloading = {k: share for k, pad in enumerate(supports) if pad in self._pads[phase.swing]}
         forces = self._computed_torque(q, qd, goals, supports, unloading)
-        action = np.clip(forces[: len(self.torque_joint_names)] / self._limits, -1.0, 1.0)
+        limits = np.minimum(self._limits, TORQUE_CAP)
+        action = np.clip(forces[: len(self.torque_joint_names)], -limits, limits) / self._limits
         return np.concatenate([action, strokes])
+
+    def _leg_angle(self, frames, side: str) -> tuple[float, float]:
+        """Angle (forward of the downward vertical) and rate of ``side``'s hip-to-foot line."""
+        hx, hz, _, hvx, hvz, _ = frames[self._thigh[side]]
+        points = [self.kin.point(frames, pad.parent, *self.params.pad_center(pad)) for pad in self._pads[side]]
+        fx, fz, fvx, fvz = np.mean(points, axis=0)
+        a, b, a_rate, b_rate = fx - hx, hz - fz, fvx - hvx, hvz - fvz
+        return math.atan2(a, b), (b * a_rate - a * b_rate) / (a * a + b * b)
+
+    def _end_point(self, frames, side: str) -> tuple[float, float]:
+        leg = self._legs[side]
+        return self.kin.point(frames, leg.end_link, leg.end_along)[:2]
 
     def _foot(self, frames, side: str) -> tuple[float, float]:
         """Position of ``side``'s foot: its pads' mean."""
@@ -164,41 +247,50 @@ class WalkingReference:
         (x0, z0), (x1, z1) = self._phase.touchdowns
         return math.atan2(z1 - z0, x1 - x0) if abs(x1 - x0) > 0.05 else 0.0
 
-    def _goals(self, q, qd, frames, phase: Phase, swing_down: bool):
+    def _goals(self, q, qd, frames, phase: Phase, rear_down: bool):
         """Desired output accelerations ``[(row, y_dd*)]`` and the extension strokes."""
         stance, swing = phase.stance, phase.swing
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
         speed, target = float(cg_velocity[0]), self.target_speed(self._time)
         foot_x, foot_z = self._foot(frames, stance)
         height = max(float(cg[1]) - foot_z, 0.1)
-        reach = speed * math.sqrt(height / GRAVITY) + K_SPEED * (speed - target)
+        reach = NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + K_SPEED * (speed - target)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
-        hip_x = frames[self._thigh[swing]][0]
-        touchdown_angle = math.atan2(-height, float(cg[0]) + reach - hip_x)
+        hip = frames[self._thigh[swing]][:2]
+        touchdown = (float(cg[0]) + reach, self._end_point(frames, stance)[1])
+        touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical
         slope = self.slope_estimate()
 
-        goals = [self._servo("body", "torso", frames, math.pi / 2 - LEAN_PER_SLOPE * slope)]
-        progress = min(phase.time / SWING_TIME, 1.0) if not phase.double else 0.0
-        lift = math.sin(math.pi * progress)  # 0 at liftoff and touchdown, 1 at mid-swing
-        if not phase.double and not swing_down:  # the swing leg sweeps smoothly from its liftoff angle to the touchdown angle
-            start = phase.liftoff_angle
-            goal = start + (touchdown_angle - start) * progress * progress * (3 - 2 * progress)
-            goals.append(self._servo("swing", self._thigh[swing], frames, goal))
-        for side in self.params.legs:
-            knee = f"{side}_knee"
-            if knee in self.joint_names and (side == stance or not (phase.double or swing_down)):
-                # stance knee slightly flexed; the swing knee folds and straightens for the touchdown
-                goal = STANCE_KNEE if side == stance else STANCE_KNEE * (1 - progress) - KNEE_FOLD * lift
-                goals.append(self._joint_servo("knee", self.joint_names.index(knee), q, qd, goal))
-        if f"{swing}_foot" in frames and not phase.double:
-            goals.append(self._servo("foot", f"{swing}_foot", frames, slope))
-        strokes = []
-        for seg in self._extensions:
-            stroke = -lift if seg.name.startswith(swing) else 0.0
-            strokes.append(stroke)
-            goals.append(self._joint_servo("extension", self.joint_names.index(seg.joint), q, qd,
-                                           stroke * EXTENSION_RANGE[1]))
-        return goals, np.array(strokes)
+        goals = [self._servo("body", "torso", frames, (math.pi / 2 - LEAN_PER_SLOPE * slope, 0.0, 0.0))]
+        swinging = not (phase.double or rear_down)
+        strokes = {seg.joint: 0.0 for seg in self._extensions}
+        if swinging:
+            # the swing phase s runs 0 -> 1 as the stance leg turns from its liftoff angle to the mirror
+            # of the touchdown angle: the swing foot keeps pace with the body, whatever the speed
+            angle, rate = self._leg_angle(frames, stance)
+            span = max(phase.stance_angle + touchdown_angle, MIN_SPAN)
+            progress, progress_rate = (phase.stance_angle - angle) / span, -rate / span
+            leg = self._legs[swing]
+            now = leg.pose(hip, swing_path(progress, phase.liftoff_point, touchdown, CLEARANCE))
+            ahead = leg.pose(hip, swing_path(progress + 1e-3, phase.liftoff_point, touchdown, CLEARANCE))
+            rates = [(b - a) / 1e-3 * progress_rate for a, b in zip(now, ahead)]
+            goals.append(self._servo("swing", leg.upper, frames, (now[0], rates[0], 0.0)))
+            if leg.knee is not None:
+                goals.append(self._joint_servo("knee", self.joint_names.index(leg.knee), q, qd,
+                                               (now[1], rates[1], 0.0)))
+            else:
+                strokes[leg.extension] = now[1]
+        stance_knee = self._legs[stance].knee
+        if stance_knee is not None:  # slightly flexed
+            goals.append(self._joint_servo("knee", self.joint_names.index(stance_knee), q, qd, (STANCE_KNEE, 0.0, 0.0)))
+        swing_knee = self._legs[swing].knee
+        if swing_knee is not None and rear_down and not phase.double:  # lifting the unloaded rear foot
+            goals.append(self._joint_servo("knee", self.joint_names.index(swing_knee), q, qd, (-KNEE_FOLD, 0.0, 0.0)))
+        if f"{swing}_foot" in frames and swinging:
+            goals.append(self._servo("foot", f"{swing}_foot", frames, (slope, 0.0, 0.0)))
+        for joint, stroke in strokes.items():
+            goals.append(self._joint_servo("extension", self.joint_names.index(joint), q, qd, (stroke, 0.0, 0.0)))
+        return goals, np.array([stroke / EXTENSION_RANGE[1] for stroke in strokes.values()])
 
     def _point_jacobian(self, q, pad) -> np.ndarray:
         """2 x n: the velocity of ``pad``'s centre per unit joint rate."""
@@ -206,15 +298,14 @@ class WalkingReference:
         return np.array([self.kin.point(self.kin.frames(q, e), pad.parent, along, below)[2:]
                          for e in np.eye(self.n)]).T
 
-    def _servo(self, kind: str, link: str, frames, goal: float):
-        w = BANDWIDTH[kind]
-        return self._angle_rows[link], w * w * (goal - frames[link][2]) - 2 * w * frames[link][5]
+    def _servo(self, kind: str, link: str, frames, reference):
+        """Goal for ``link``'s absolute angle tracking ``reference`` = (angle, rate, acceleration)."""
+        return self._angle_rows[link], tracking(kind, reference, frames[link][2], frames[link][5])
 
-    def _joint_servo(self, kind: str, column: int, q, qd, goal: float):
-        w = BANDWIDTH[kind]
+    def _joint_servo(self, kind: str, column: int, q, qd, reference):
         row = np.zeros(self.n)
         row[column] = 1.0
-        return row, w * w * (goal - q[column]) - 2 * w * qd[column]
+        return row, tracking(kind, reference, q[column], qd[column])
 
     def _computed_torque(self, q, qd, goals, supports, unloading) -> np.ndarray:
         """Actuator forces giving the output accelerations with the ``supports`` pads held still.
@@ -239,12 +330,15 @@ class WalkingReference:
         rows = [np.hstack([self.dynamics.mass_matrix(q), -self._S, -J.T]),
                 np.hstack([J, np.zeros((c, m + c))]),
                 np.hstack([C, np.zeros((len(goals), m + c))])]
-        for k in unloading:
-            row = np.zeros(n + m + c)
-            row[n + m + 2 * k + 1] = UNLOAD_WEIGHT
-            rows.append(row[None])
+        targets = []
+        for k, normal in unloading.items():  # the pad's force: no traction, the normal force as given
+            for component, value in ((0, 0.0), (1, normal)):
+                row = np.zeros(n + m + c)
+                row[n + m + 2 * k + component] = UNLOAD_WEIGHT
+                rows.append(row[None])
+                targets.append(UNLOAD_WEIGHT * value)
         rhs = np.concatenate([-self.dynamics.bias(q, qd), -np.concatenate(drifts) if drifts else [],
-                              [value for _, value in goals], UNLOAD_WEIGHT * np.array(list(unloading.values()))])
+                              [value for _, value in goals], targets])
         unknowns = n + m + c  # damped: a small penalty on every unknown keeps singular poses (straight knees) finite
         rows.append(DAMPING * np.eye(unknowns))
         rhs = np.concatenate([rhs, np.zeros(unknowns)])
