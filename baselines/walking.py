@@ -51,14 +51,19 @@ DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
 CLEARANCE = 0.08  # m the swing foot rises above the line from liftoff to touchdown
 REACH_DOWN = 0.3  # m per unit of swing phase the foot keeps reaching down after its touchdown point
 MIN_SPAN = 0.15  # rad, the least stance-leg travel a swing phase is spread over
+MAX_SWING_TIME = 0.6  # s within which every swing reaches its touchdown point
 MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
 NEUTRAL_FRACTION = 0.6  # of the capture point v sqrt(h / g): a foot there lets the CG vault over it
+K_SPEED_INTEGRAL = 0.2  # 1/s, foot placement per m of accumulated speed error (removes the steady offset)
+MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
 K_SPEED = 0.2  # s, foot placement per m/s of speed error (5.7.2)
 MAX_REACH = 0.45  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
 UNLOAD_WEIGHT = 1.0  # weight of the unloading goal (N) against the output accelerations (rad/s^2)
 TORQUE_CAP = 80.0  # N m the walker uses at most per joint: an inconsistent contact guess cannot fling a leg
+DESIGN_FRICTION = 0.6  # traction / normal force the walker asks of a support at most
+FRICTION_WEIGHT = 10.0  # weight of that cap against the output accelerations
 DAMPING = 1e-3  # weight of the penalty on the computed-torque unknowns
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
@@ -117,6 +122,7 @@ class Phase:
     lifted: bool = False  # the swing foot has left the ground in this single support
     swing_time: float = 0.0  # s since the swing foot lifted
     stance_angle: float = 0.0  # rad, the stance leg's hip-to-foot angle (forward of vertical) at liftoff
+    speed_error_integral: float = 0.0  # m, the integral of (CG speed - command)
     liftoff_point: tuple = (0.0, 0.0)  # (x, z) of the swing leg's end point when its foot lifted
 
     @property
@@ -254,7 +260,11 @@ class WalkingReference:
         speed, target = float(cg_velocity[0]), self.target_speed(self._time)
         foot_x, foot_z = self._foot(frames, stance)
         height = max(float(cg[1]) - foot_z, 0.1)
-        reach = NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + K_SPEED * (speed - target)
+        if abs(speed - target) < 0.5 * target:  # integrating only near the command: no wind-up while starting
+            phase.speed_error_integral = float(np.clip(phase.speed_error_integral + (speed - target) * self.dt,
+                                                       -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
+        reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + K_SPEED * (speed - target)
+                 + K_SPEED_INTEGRAL * phase.speed_error_integral)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
         hip = frames[self._thigh[swing]][:2]
         touchdown = (float(cg[0]) + reach, self._end_point(frames, stance)[1])
@@ -270,6 +280,8 @@ class WalkingReference:
             angle, rate = self._leg_angle(frames, stance)
             span = max(phase.stance_angle + touchdown_angle, MIN_SPAN)
             progress, progress_rate = (phase.stance_angle - angle) / span, -rate / span
+            if phase.swing_time / MAX_SWING_TIME > progress:  # a slow or backward body: the clock paces it
+                progress, progress_rate = phase.swing_time / MAX_SWING_TIME, 1.0 / MAX_SWING_TIME
             leg = self._legs[swing]
             now = leg.pose(hip, swing_path(progress, phase.liftoff_point, touchdown, CLEARANCE))
             ahead = leg.pose(hip, swing_path(progress + 1e-3, phase.liftoff_point, touchdown, CLEARANCE))
@@ -340,7 +352,19 @@ class WalkingReference:
         rhs = np.concatenate([-self.dynamics.bias(q, qd), -np.concatenate(drifts) if drifts else [],
                               [value for _, value in goals], targets])
         unknowns = n + m + c  # damped: a small penalty on every unknown keeps singular poses (straight knees) finite
-        rows.append(DAMPING * np.eye(unknowns))
+        A = np.vstack(rows + [DAMPING * np.eye(unknowns)])
         rhs = np.concatenate([rhs, np.zeros(unknowns)])
-        solution = np.linalg.lstsq(np.vstack(rows), rhs, rcond=None)[0]
+        solution = np.linalg.lstsq(A, rhs, rcond=None)[0]
+        # a support asked for more traction than DESIGN_FRICTION allows gets it capped, and the rest re-solved
+        capped = []
+        for k in range(c // 2):
+            traction, normal = solution[n + m + 2 * k], solution[n + m + 2 * k + 1]
+            if abs(traction) > DESIGN_FRICTION * max(normal, 0.0):
+                row = np.zeros(unknowns)
+                row[n + m + 2 * k] = 1.0
+                row[n + m + 2 * k + 1] = -math.copysign(DESIGN_FRICTION, traction)
+                capped.append(FRICTION_WEIGHT * row)
+        if capped:
+            solution = np.linalg.lstsq(np.vstack([A] + capped), np.concatenate([rhs, np.zeros(len(capped))]),
+                                       rcond=None)[0]
         return solution[n:n + m]
