@@ -56,8 +56,8 @@ MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
 NEUTRAL_FRACTION = 0.6  # of the capture point v sqrt(h / g): a foot there lets the CG vault over it
 K_SPEED_INTEGRAL = 0.2  # 1/s, foot placement per m of accumulated speed error (removes the steady offset)
 MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
-K_SPEED = 0.2  # s, foot placement per m/s of speed error (5.7.2)
-MAX_REACH = 0.45  # fraction of the leg length a foot may land ahead of / behind the CG
+K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
+MAX_REACH = 0.3  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
 UNLOAD_WEIGHT = 1.0  # weight of the unloading goal (N) against the output accelerations (rad/s^2)
@@ -224,7 +224,10 @@ class WalkingReference:
         ramp = max(1.0 - phase.time / DOUBLE_SUPPORT_TIME, 0.0) if phase.double else 0.0
         share = self.kin.total_mass * GRAVITY * ramp / len(self._pads[phase.swing])
         unloading = {k: share for k, pad in enumerate(supports) if pad in self._pads[phase.swing]}
-        forces = self._computed_torque(q, qd, goals, supports, unloading)
+        # the stance ankle is left passive: the centre of pressure stays under it, inside the foot
+        passive = [self.torque_joint_names.index(f"{side}_ankle") for side in (phase.stance,)
+                   if f"{side}_ankle" in self.torque_joint_names]
+        forces = self._computed_torque(q, qd, goals, supports, unloading, passive)
         limits = np.minimum(self._limits, TORQUE_CAP)
         action = np.clip(forces[: len(self.torque_joint_names)], -limits, limits) / self._limits
         return np.concatenate([action, strokes])
@@ -298,7 +301,7 @@ class WalkingReference:
         swing_knee = self._legs[swing].knee
         if swing_knee is not None and rear_down and not phase.double:  # lifting the unloaded rear foot
             goals.append(self._joint_servo("knee", self.joint_names.index(swing_knee), q, qd, (-KNEE_FOLD, 0.0, 0.0)))
-        if f"{swing}_foot" in frames and swinging:
+        if f"{swing}_foot" in frames and not phase.double:  # the swing foot level with the ground
             goals.append(self._servo("foot", f"{swing}_foot", frames, (slope, 0.0, 0.0)))
         for joint, stroke in strokes.items():
             goals.append(self._joint_servo("extension", self.joint_names.index(joint), q, qd, (stroke, 0.0, 0.0)))
@@ -319,13 +322,13 @@ class WalkingReference:
         row[column] = 1.0
         return row, tracking(kind, reference, q[column], qd[column])
 
-    def _computed_torque(self, q, qd, goals, supports, unloading) -> np.ndarray:
+    def _computed_torque(self, q, qd, goals, supports, unloading, passive) -> np.ndarray:
         """Actuator forces giving the output accelerations with the ``supports`` pads held still.
 
         Unknowns ``[qdd, u, lambda]``: ``M qdd - S u - J' lambda = -h``,
-        ``J qdd = -Jd qd``, ``C qdd = y_dd*`` and, for each ``unloading``
-        support index, its normal force at the given value; solved in damped
-        least squares.
+        ``J qdd = -Jd qd``, ``C qdd = y_dd*``, for each ``unloading``
+        support index its normal force at the given value, and zero force at
+        the ``passive`` actuators; solved in damped least squares.
         """
         n, m = self.n, self._S.shape[1]
         jacobians, drifts = [], []
@@ -349,6 +352,11 @@ class WalkingReference:
                 row[n + m + 2 * k + component] = UNLOAD_WEIGHT
                 rows.append(row[None])
                 targets.append(UNLOAD_WEIGHT * value)
+        for k in passive:
+            row = np.zeros(n + m + c)
+            row[n + k] = FRICTION_WEIGHT
+            rows.append(row[None])
+            targets.append(0.0)
         rhs = np.concatenate([-self.dynamics.bias(q, qd), -np.concatenate(drifts) if drifts else [],
                               [value for _, value in goals], targets])
         unknowns = n + m + c  # damped: a small penalty on every unknown keeps singular poses (straight knees) finite
