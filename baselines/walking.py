@@ -50,6 +50,7 @@ BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension"
 DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
 CLEARANCE = 0.08  # m the swing foot rises above the line from liftoff to touchdown
 REACH_DOWN = 0.3  # m per unit of swing phase the foot keeps reaching down after its touchdown point
+EXTENSION_SPEED = 1.0  # m/s an extension's stroke goal moves at most
 MIN_SPAN = 0.15  # rad, the least stance-leg travel a swing phase is spread over
 MAX_SWING_TIME = 0.6  # s within which every swing reaches its touchdown point
 MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
@@ -173,8 +174,9 @@ class WalkingReference:
         knee = f"{side}_knee" if f"{side}_knee" in self.joint_names else None
         extension = next((s for s in self.params.segments if s.kind == "prismatic" and s.name.startswith(side)), None)
         if knee is None:
-            along, _ = self.params.pad_center(pad)
-            return Leg(segs[0].name, 0.0, None, along, pad.parent, along, None, extension.joint if extension else None)
+            along, _ = self.params.pad_center(pad)  # on the extension, whose origin slides from the leg's end
+            reach = along + (self.params.attach_point(extension) if extension else 0.0)
+            return Leg(segs[0].name, 0.0, None, reach, pad.parent, along, None, extension.joint if extension else None)
         thigh, shank = segs[:2]
         has_foot = any(s.parent == shank.name for s in self.params.segments)
         along = shank.length if has_foot else self.params.pad_center(pad)[0]
@@ -298,13 +300,19 @@ class WalkingReference:
         stance_knee = self._legs[stance].knee
         if stance_knee is not None:  # slightly flexed
             goals.append(self._joint_servo("knee", self.joint_names.index(stance_knee), q, qd, (STANCE_KNEE, 0.0, 0.0)))
-        swing_knee = self._legs[swing].knee
-        if swing_knee is not None and rear_down and not phase.double:  # lifting the unloaded rear foot
-            goals.append(self._joint_servo("knee", self.joint_names.index(swing_knee), q, qd, (-KNEE_FOLD, 0.0, 0.0)))
+        rear = self._legs[swing]
+        if rear_down and not phase.double:  # lifting the unloaded rear foot: knee folded, extension retracted
+            if rear.knee is not None:
+                goals.append(self._joint_servo("knee", self.joint_names.index(rear.knee), q, qd, (-KNEE_FOLD, 0.0, 0.0)))
+            else:
+                strokes[rear.extension] = EXTENSION_RANGE[0]
         if f"{swing}_foot" in frames and not phase.double:  # the swing foot level with the ground
             goals.append(self._servo("foot", f"{swing}_foot", frames, (slope, 0.0, 0.0)))
-        for joint, stroke in strokes.items():
-            goals.append(self._joint_servo("extension", self.joint_names.index(joint), q, qd, (stroke, 0.0, 0.0)))
+        for joint, stroke in strokes.items():  # slewed: a loaded extension snapping shut would kick the body
+            column = self.joint_names.index(joint)
+            step = EXTENSION_SPEED * self.dt
+            strokes[joint] = float(np.clip(stroke, q[column] - step, q[column] + step))
+            goals.append(self._joint_servo("extension", column, q, qd, (strokes[joint], 0.0, 0.0)))
         return goals, np.array([stroke / EXTENSION_RANGE[1] for stroke in strokes.values()])
 
     def _point_jacobian(self, q, pad) -> np.ndarray:
