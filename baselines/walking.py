@@ -1,35 +1,36 @@
 """The walking state machine of thesis 5.7 / Fig 5.7, its goals servoed by computed torque.
 
-Regions and phases (Fig 5.7): *double support* (the new stance leg loading,
-the old one unloading) and *single support* (the stance leg carrying the
-body while the other leg swings: *swing*, the knee folded or the extension
-retracted for clearance, then *extension*, the leg reaching for its
-touchdown point).  A phase ends on an event: a touchdown of the swing foot
-(single -> double, the legs swap roles), ``DOUBLE_SUPPORT_TIME`` spent in
-double support (-> single), ``FOLD_TIME`` spent folded (swing -> extension).
+Regions and phases (Fig 5.7): *double support* (``DOUBLE_SUPPORT_TIME`` after
+a touchdown: the front leg loading, the rear one unloading, its share of the
+weight ramped to zero) and *single support* (the stance leg carrying the
+body; the rear foot first lifted off, its knee folded or its extension
+retracted, then *swing* and *extension*: the foot carried on a lifted path
+to its touchdown point).  A touchdown of the swing foot swaps the legs.
 
 Goals chosen by the state machine (the regulator method of 5.7.3):
 
 * body (eq 5.21): the body link at its lean, a linear function of the
   ground slope (6.3.4), the slope estimated from the last two touchdowns;
-* swing leg (eq 5.23): its absolute angle onto the touchdown angle of the
-  neutral-point rule (5.7.2, after Raibert): the foot lands
-  ``v sqrt(h / g) + K_SPEED (v - v*)`` ahead of the centre of mass (the
-  point where the CG speed stays constant, moved to correct the speed);
-* knees straight in stance and extension, folded in swing; a swing foot level
-  with the ground; the stance leg is not servoed: it is swept by the body
-  falling over it (5.7: "the stance phase ... providing most of the input
-  energy"), so v = L_step f_step (5.20) follows from the placement.
+* swing leg (eq 5.23): its foot onto the neutral point (5.7.2, after Raibert)
+  ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
+  the speed error and its integral to reach the commanded speed; the path
+  (inverse kinematics of thigh and shank, or of leg and extension) is paced
+  by the stance leg's rotation, so the foot arrives as the body falls onto
+  it, and lifted by ``clearance`` (more on stairs: the surface information of
+  5.7.4);
+* knees: the stance knee slightly flexed, the swing knee as its path needs;
+  a swing foot level with the ground; the stance ankle passive;
+* the stance leg is not servoed: it is swept by the body falling over it
+  (5.7), so v = L_step f_step (5.20) follows from the placement.
 
-The servos (eqs 5.21-5.25) are written as desired accelerations of those
-outputs, ``y_dd* = w^2 (y* - y) - 2 w y_d``, and the joint torques that
-produce them are solved from the body's dynamics with the stance foot held
-on the ground (:mod:`bipeds.baselines.dynamics`; computed torque).  This
-departs from the thesis' independent PD torques (Tables 6.15, 6.17, 6.19):
+The servos are desired accelerations of these outputs, critically damped at
+``BANDWIDTH``; the joint torques that produce them with the supporting pads
+held on the ground are solved from the body's dynamics
+(:class:`~bipeds.baselines.dynamics.ComputedTorque`).  This departs from the
+thesis' independent PD torques (eqs 5.21-5.25 with Tables 6.15, 6.17, 6.19):
 on PyBullet at the 120 Hz control rate those gains let the 2 m body pitch
 forward and fall within 2-4 s on all three bodies (measured), because the
-stance hip torque that holds the body pitch also rotates the light stance
-leg; solving for the torques with the coupling included removes that.
+stance hip torque that holds the body also rotates the light stance leg.
 
 The policy senses only through the observation.
 """
@@ -42,7 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bipeds.baselines.biped_balance import ObservationLayout
-from bipeds.baselines.dynamics import BodyDynamics
+from bipeds.baselines.dynamics import ComputedTorque, Demand
 from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
 
@@ -61,11 +62,7 @@ K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
 MAX_REACH = 0.3  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
-UNLOAD_WEIGHT = 1.0  # weight of the unloading goal (N) against the output accelerations (rad/s^2)
 TORQUE_CAP = 80.0  # N m the walker uses at most per joint: an inconsistent contact guess cannot fling a leg
-DESIGN_FRICTION = 0.6  # traction / normal force the walker asks of a support at most
-FRICTION_WEIGHT = 10.0  # weight of that cap against the output accelerations
-DAMPING = 1e-3  # weight of the penalty on the computed-torque unknowns
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
 
@@ -78,12 +75,11 @@ def tracking(kind: str, reference, value: float, rate: float) -> float:
 
 @dataclass(frozen=True)
 class Leg:
-    """A leg's chain for the swing inverse kinematics: hip -> ``upper`` (thigh or whole leg) ->
-    ``lower`` (shank, or None for a leg with an extension) -> its end point (pad centre or ankle)."""
+    """A leg's chain for the swing inverse kinematics: hip -> ``upper`` (the thigh, or the whole
+    leg of a body with extensions) -> knee -> end point (a pad's centre or the ankle)."""
 
     upper: str
     upper_length: float
-    lower: str | None
     lower_length: float  # knee to end point, or (no knee) hip to end point at zero extension
     end_link: str
     end_along: float
@@ -135,23 +131,19 @@ class WalkingReference:
     """``predict(obs) -> (action, state)``: the walking state machine (module docstring)."""
 
     def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
-                 target_speed):
+                 target_speed, step_rise: float = 0.0):
         self.params, self.dt = params, dt
         self.target_speed = target_speed  # callable time -> m/s (the task's command)
+        # surface information (5.7.4): a flight of stairs' rise adds to the swing foot's lift
+        self.clearance = CLEARANCE + step_rise
         self.layout = ObservationLayout(observation_names)
         self.joint_names, self.n = self.layout.joints, self.layout.n
-        self.dynamics = BodyDynamics(params)
-        if self.dynamics.joint_names != self.joint_names:
-            raise ValueError(f"observation joints {self.joint_names} differ from the URDF's "
-                             f"{self.dynamics.joint_names}")
         self.kin = PlanarKinematics(params, self.joint_names)
         self.torque_joint_names = tuple(torque_joint_names)
         self._limits = np.asarray(torque_limits, dtype=float)
         self._extensions = [s for s in params.segments if s.kind == "prismatic"]
-        actuated = list(self.torque_joint_names) + [s.joint for s in self._extensions]
-        self._S = np.zeros((self.n, len(actuated)))
-        for k, joint in enumerate(actuated):
-            self._S[self.joint_names.index(joint), k] = 1.0
+        self.solver = ComputedTorque(params, self.joint_names,
+                                     list(self.torque_joint_names) + [s.joint for s in self._extensions])
         # each link's absolute angle is linear in q: its row of unit-rate responses
         zero = np.zeros(self.n)
         self._angle_rows = {s.name: np.array([self.kin.frames(zero, e)[s.name][5] for e in np.eye(self.n)])
@@ -176,17 +168,18 @@ class WalkingReference:
         if knee is None:
             along, _ = self.params.pad_center(pad)  # on the extension, whose origin slides from the leg's end
             reach = along + (self.params.attach_point(extension) if extension else 0.0)
-            return Leg(segs[0].name, 0.0, None, reach, pad.parent, along, None, extension.joint if extension else None)
+            return Leg(segs[0].name, 0.0, reach, pad.parent, along, None, extension.joint if extension else None)
         thigh, shank = segs[:2]
         has_foot = any(s.parent == shank.name for s in self.params.segments)
         along = shank.length if has_foot else self.params.pad_center(pad)[0]
-        return Leg(thigh.name, thigh.length, shank.name, along, shank.name, along, knee, None)
+        return Leg(thigh.name, thigh.length, along, shank.name, along, knee, None)
 
     @classmethod
     def for_env(cls, env) -> "WalkingReference":
         base = env.unwrapped
+        stairs = base.terrain.stairs
         return cls(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt,
-                   base.task.command)
+                   base.task.command, stairs.rise if stairs is not None else 0.0)
 
     def reset(self) -> None:
         self._time = 0.0
@@ -229,7 +222,7 @@ class WalkingReference:
         # the stance ankle is left passive: the centre of pressure stays under it, inside the foot
         passive = [self.torque_joint_names.index(f"{side}_ankle") for side in (phase.stance,)
                    if f"{side}_ankle" in self.torque_joint_names]
-        forces = self._computed_torque(q, qd, goals, supports, unloading, passive)
+        forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
         limits = np.minimum(self._limits, TORQUE_CAP)
         action = np.clip(forces[: len(self.torque_joint_names)], -limits, limits) / self._limits
         return np.concatenate([action, strokes])
@@ -288,8 +281,8 @@ class WalkingReference:
             if phase.swing_time / MAX_SWING_TIME > progress:  # a slow or backward body: the clock paces it
                 progress, progress_rate = phase.swing_time / MAX_SWING_TIME, 1.0 / MAX_SWING_TIME
             leg = self._legs[swing]
-            now = leg.pose(hip, swing_path(progress, phase.liftoff_point, touchdown, CLEARANCE))
-            ahead = leg.pose(hip, swing_path(progress + 1e-3, phase.liftoff_point, touchdown, CLEARANCE))
+            now = leg.pose(hip, swing_path(progress, phase.liftoff_point, touchdown, self.clearance))
+            ahead = leg.pose(hip, swing_path(progress + 1e-3, phase.liftoff_point, touchdown, self.clearance))
             rates = [(b - a) / 1e-3 * progress_rate for a, b in zip(now, ahead)]
             goals.append(self._servo("swing", leg.upper, frames, (now[0], rates[0], 0.0)))
             if leg.knee is not None:
@@ -315,12 +308,6 @@ class WalkingReference:
             goals.append(self._joint_servo("extension", column, q, qd, (strokes[joint], 0.0, 0.0)))
         return goals, np.array([stroke / EXTENSION_RANGE[1] for stroke in strokes.values()])
 
-    def _point_jacobian(self, q, pad) -> np.ndarray:
-        """2 x n: the velocity of ``pad``'s centre per unit joint rate."""
-        along, below = self.params.pad_center(pad)
-        return np.array([self.kin.point(self.kin.frames(q, e), pad.parent, along, below)[2:]
-                         for e in np.eye(self.n)]).T
-
     def _servo(self, kind: str, link: str, frames, reference):
         """Goal for ``link``'s absolute angle tracking ``reference`` = (angle, rate, acceleration)."""
         return self._angle_rows[link], tracking(kind, reference, frames[link][2], frames[link][5])
@@ -329,58 +316,3 @@ class WalkingReference:
         row = np.zeros(self.n)
         row[column] = 1.0
         return row, tracking(kind, reference, q[column], qd[column])
-
-    def _computed_torque(self, q, qd, goals, supports, unloading, passive) -> np.ndarray:
-        """Actuator forces giving the output accelerations with the ``supports`` pads held still.
-
-        Unknowns ``[qdd, u, lambda]``: ``M qdd - S u - J' lambda = -h``,
-        ``J qdd = -Jd qd``, ``C qdd = y_dd*``, for each ``unloading``
-        support index its normal force at the given value, and zero force at
-        the ``passive`` actuators; solved in damped least squares.
-        """
-        n, m = self.n, self._S.shape[1]
-        jacobians, drifts = [], []
-        frames = self.kin.frames(q, qd)
-        ahead = self.kin.frames(q + 1e-6 * qd, qd)
-        for pad in supports:
-            along, below = self.params.pad_center(pad)
-            jacobians.append(self._point_jacobian(q, pad))
-            now = np.array(self.kin.point(frames, pad.parent, along, below)[2:])
-            drifts.append((np.array(self.kin.point(ahead, pad.parent, along, below)[2:]) - now) / 1e-6)
-        J = np.vstack(jacobians) if jacobians else np.zeros((0, n))
-        c = J.shape[0]
-        C = np.array([row for row, _ in goals])
-        rows = [np.hstack([self.dynamics.mass_matrix(q), -self._S, -J.T]),
-                np.hstack([J, np.zeros((c, m + c))]),
-                np.hstack([C, np.zeros((len(goals), m + c))])]
-        targets = []
-        for k, normal in unloading.items():  # the pad's force: no traction, the normal force as given
-            for component, value in ((0, 0.0), (1, normal)):
-                row = np.zeros(n + m + c)
-                row[n + m + 2 * k + component] = UNLOAD_WEIGHT
-                rows.append(row[None])
-                targets.append(UNLOAD_WEIGHT * value)
-        for k in passive:
-            row = np.zeros(n + m + c)
-            row[n + k] = FRICTION_WEIGHT
-            rows.append(row[None])
-            targets.append(0.0)
-        rhs = np.concatenate([-self.dynamics.bias(q, qd), -np.concatenate(drifts) if drifts else [],
-                              [value for _, value in goals], targets])
-        unknowns = n + m + c  # damped: a small penalty on every unknown keeps singular poses (straight knees) finite
-        A = np.vstack(rows + [DAMPING * np.eye(unknowns)])
-        rhs = np.concatenate([rhs, np.zeros(unknowns)])
-        solution = np.linalg.lstsq(A, rhs, rcond=None)[0]
-        # a support asked for more traction than DESIGN_FRICTION allows gets it capped, and the rest re-solved
-        capped = []
-        for k in range(c // 2):
-            traction, normal = solution[n + m + 2 * k], solution[n + m + 2 * k + 1]
-            if abs(traction) > DESIGN_FRICTION * max(normal, 0.0):
-                row = np.zeros(unknowns)
-                row[n + m + 2 * k] = 1.0
-                row[n + m + 2 * k + 1] = -math.copysign(DESIGN_FRICTION, traction)
-                capped.append(FRICTION_WEIGHT * row)
-        if capped:
-            solution = np.linalg.lstsq(np.vstack([A] + capped), np.concatenate([rhs, np.zeros(len(capped))]),
-                                       rcond=None)[0]
-        return solution[n:n + m]
