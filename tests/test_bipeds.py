@@ -89,15 +89,41 @@ def test_reference_lands_the_thesis_drops(body):
         env.close()
 
 
-@pytest.mark.xfail(strict=True, reason="known gap: the walking state machine steps but runs away in speed and "
-                   "pitches the body forward within ~3 s (see the issue note)")
-def test_reference_walks_the_5link():
-    env = bipeds.make("b2d-5link", "walk", scenario="still")
+def run_reference(body, task, seed=0, **kwargs):
+    env = bipeds.make(body, task, **kwargs)
     try:
-        metrics, _ = run_episode(env, reference_policy(env), 0)
-        assert metrics.is_success
+        return run_episode(env, reference_policy(env), seed, record=True)
     finally:
         env.close()
+
+
+@pytest.mark.parametrize("body", ["b2d-5link", "b2d-7link"])
+def test_reference_walks_from_standing(body):
+    metrics, _ = run_reference(body, "walk")
+    assert metrics.is_success and not metrics.fell
+    assert metrics.gait["step_count"] >= 12 and 0.25 < metrics.gait["step_length"] < 0.6
+    assert metrics.speed_error < 0.1 * 0.5
+
+
+def test_reference_follows_a_speed_change():
+    metrics, trajectory = run_reference("b2d-5link", "walk", target_speed=0.5, speed_change=(5.0, 0.8))
+    assert metrics.is_success
+    time, x = np.array(trajectory.time), np.array(trajectory.com)[:, 0]
+    before = np.polyfit(time[(time > 2) & (time < 5)], x[(time > 2) & (time < 5)], 1)[0]
+    after = np.polyfit(time[time > 8], x[time > 8], 1)[0]
+    assert 0.4 < before < 0.65 and 0.65 < after < 0.95 and after > before + 0.1
+
+
+@pytest.mark.parametrize("body", ["b2d-5link", "b2d-7link"])
+def test_reference_walks_uphill(body):
+    metrics, _ = run_reference(body, "incline", slope_deg=5.0)
+    assert metrics.is_success
+
+
+def test_reference_climbs_stairs():
+    metrics, trajectory = run_reference("b2d-5link", "stairs", direction="up")
+    assert metrics.is_success
+    assert trajectory.com[-1][1] > 1.25 + 5 * 0.05 - 0.1  # the centre of mass a flight (5 x 5 cm) higher
 
 
 def test_walk_reports_gait_and_speed():

@@ -1,0 +1,63 @@
+"""The walker's model (baselines.dynamics) against the parameter table's own kinematics."""
+
+import numpy as np
+import pytest
+
+from bipeds.baselines.dynamics import BodyDynamics, ComputedTorque, Demand
+from bipeds.envs.kinematics import PlanarKinematics
+from bipeds.urdf.parameters import GRAVITY, body_parameters
+
+
+@pytest.fixture(params=["b2d-5link", "b2d-7link", "m2d-3link"])
+def model(request):
+    params = body_parameters(request.param)
+    dynamics = BodyDynamics(params)
+    return params, dynamics, PlanarKinematics(params, dynamics.joint_names)
+
+
+def random_pose(kin, rng):
+    q = rng.uniform(-0.5, 0.5, len(kin.joint_names))
+    q[1] += 1.0
+    return q
+
+
+def test_mass_matrix_matches_the_table(model):
+    _, dynamics, kin = model
+    q = random_pose(kin, np.random.default_rng(0))
+    np.testing.assert_allclose(dynamics.mass_matrix(q), kin.mass_matrix(q), atol=2e-3)
+
+
+def test_gravity_is_the_gradient_of_potential_energy(model):
+    params, dynamics, kin = model
+
+    def potential(q):
+        com, _ = kin.center_of_mass(q, np.zeros_like(q))
+        return kin.total_mass * GRAVITY * com[1]
+
+    q = random_pose(kin, np.random.default_rng(1))
+    gradient = [(potential(q + 1e-6 * e) - potential(q - 1e-6 * e)) / 2e-6 for e in np.eye(len(q))]
+    np.testing.assert_allclose(dynamics.bias(q, np.zeros_like(q)), gradient, atol=1e-4)
+
+
+def test_computed_torque_meets_the_demand():
+    """Forward dynamics with the solved torques and the held pad gives the demanded accelerations."""
+    params = body_parameters("b2d-5link")
+    names = BodyDynamics(params).joint_names
+    actuated = ["left_hip", "left_knee", "right_hip", "right_knee"]
+    solver = ComputedTorque(params, names, actuated)
+    rng = np.random.default_rng(2)
+    q, qd = random_pose(solver.kin, rng), rng.normal(0.0, 0.3, len(names))
+    pad = next(p for p in params.pads if p.name == "left_foot_pad")
+    torso = np.eye(len(names))[names.index("root_pitch")]
+    outputs = [(torso, 2.0)] + [(np.eye(len(names))[names.index(j)], -1.0) for j in ("left_knee", "right_hip",
+                                                                                       "right_knee")]
+    u = solver.solve(q, qd, Demand(outputs, [pad]))
+    M, h = solver.dynamics.mass_matrix(q), solver.dynamics.bias(q, qd)
+    J = solver.point_jacobian(q, pad)
+    ahead = solver.point_jacobian(q + 1e-6 * qd, pad)
+    drift = (ahead - J) / 1e-6 @ qd
+    # [M -J'; J 0] [qdd; lambda] = [S u - h; -drift]
+    K = np.block([[M, -J.T], [J, np.zeros((2, 2))]])
+    qdd = np.linalg.solve(K, np.concatenate([solver.S @ u - h, -drift]))[:len(names)]
+    for row, value in outputs:
+        assert row @ qdd == pytest.approx(value, abs=0.05)
