@@ -32,6 +32,7 @@ class Trajectory:
     torques: list = field(default_factory=list)
     pad_forces: list = field(default_factory=list)
     com: list = field(default_factory=list)
+    q: list = field(default_factory=list)  # the joint vector (observation order)
     frames: list = field(default_factory=list)
 
 
@@ -94,6 +95,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
             trajectory.torques.append(np.array(info["torques"]))
             trajectory.pad_forces.append(np.array(info["pad_forces"]))
             trajectory.com.append(np.array(info["com"]))
+            trajectory.q.append(np.asarray(obs[:n], dtype=float))
             if frame_every and (length - 1) % frame_every == 0:
                 trajectory.frames.append(env.render())
     duration = length * base.dt

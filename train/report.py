@@ -21,12 +21,18 @@ from bipeds.baselines import balance_gains, reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
 from bipeds.envs.registry import BODY_TASKS, env_id
 from bipeds.train.evaluate import evaluate, save
+from bipeds.train.gait_report import gait_section
 from bipeds.train.plots import episode_media
 from bipeds.urdf.parameters import body_parameters
 
 NAMED_SCENARIOS = {"drop": ("thesis", "still"), "incline": ("thesis", "still"), "balance": ("still",),
                    "walk": ("still",), "stairs": ("still",)}
 WALKING_TASKS = ("walk", "incline", "stairs")
+# the bipeds' other task settings the report also runs (default first: balance on both feet, walking
+# uphill at 5 deg, stairs down)
+BIPED_VARIANTS = {"balance": (("random, one foot", {"support": "single"}),),
+                  "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
+                  "stairs": (("random, up", {"direction": "up"}),)}
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
 SWEEP_SEEDS = 4
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
@@ -122,9 +128,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     for body, task in tqdm(jobs, desc="reference report"):
         eid = env_id(body, task)
         scenarios = [("random", {"scenario": "random"}, list(range(seed, seed + episodes)))]
-        if body.startswith("b") and task == "balance":
-            scenarios.append(("random, one foot", {"scenario": "random", "support": "single"},
-                              list(range(seed, seed + episodes))))
+        for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b") else ():
+            scenarios.append((label, {"scenario": "random", **variant}, list(range(seed, seed + episodes))))
         named = NAMED_SCENARIOS["walk" if body.startswith("b") and task in WALKING_TASKS else task]
         scenarios += [(name, {"scenario": name}, [seed]) for name in named]
         for label, kwargs, seeds in scenarios:
@@ -163,6 +168,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
             lines += [f"### `{eid}` — {m['scenario']} scenario ({outcome}{ttb})", "",
                       f"![{eid} image sequence]({m['strip']})", "", f"![{eid} response]({m['plot']})", "",
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
+    if media:
+        lines += gait_section(out, seed)
     lines += _sweep_lines(seed)
     lines += [f"_Run on {platform.node() or 'unknown host'} ({platform.processor() or platform.machine()}), "
               f"{time.time() - started:.0f} s._", ""]
