@@ -79,6 +79,7 @@ class Body:
 
         self.kinematics = PlanarKinematics(params, self.joint_names)
         self.pad_names = tuple(pad.name for pad in params.pads)
+        self.plane_axis = 1 if params.plane == "frontal" else 0  # the world axis the model's x runs along
         self.pad_links = [self.link_index[n] for n in self.pad_names]
         massive = [s for s in params.segments if s.mass > 0.0]
         self._mass_links = [self.link_index[s.name] for s in massive]
@@ -114,7 +115,8 @@ class Body:
     def pad_clearance(self, ground_height) -> float:
         """Height of the lowest pad surface above the ground, as the body stands now."""
         links = self.client.getLinkStates(self.id, self.pad_links, computeForwardKinematics=1)
-        return min(link[0][2] - pad.radius - ground_height(link[0][0]) for link, pad in zip(links, self.params.pads))
+        a = self.plane_axis
+        return min(link[0][2] - pad.radius - ground_height(link[0][a]) for link, pad in zip(links, self.params.pads))
 
     # -- readings ------------------------------------------------------------
     def read(self, ground_id: int) -> Reading:
@@ -126,7 +128,8 @@ class Body:
         n = len(self._mass_links)
         com = self._mass_fractions @ np.array([links[k][0] for k in range(n)])
         com_velocity = self._mass_fractions @ np.array([links[k][6] for k in range(n)])
-        pads = np.array([(links[k][0][0], links[k][0][2]) for k in range(n, len(links))])
+        a = self.plane_axis
+        pads = np.array([(links[k][0][a], links[k][0][2]) for k in range(n, len(links))])
 
         forces = np.zeros((len(self.pad_links), 2))
         contact = np.zeros(len(self.pad_links), dtype=bool)
@@ -142,13 +145,13 @@ class Body:
             # PyBullet reports friction as the force on B along its directions
             normal, f_n = point[7], point[9]
             f1, d1, f2, d2 = point[10], point[11], point[12], point[13]
-            forces[row, 0] += f_n * normal[0] - f1 * d1[0] - f2 * d2[0]
+            forces[row, 0] += f_n * normal[a] - f1 * d1[a] - f2 * d2[a]
             forces[row, 1] += f_n * normal[2] - f1 * d1[2] - f2 * d2[2]
         return Reading(
             q=q, qd=qd,
             link_angles=self._angle_offset + self._angle_map @ q,
             link_rates=self._angle_map @ qd,
-            com=com[::2], com_velocity=com_velocity[::2],
+            com=com[[a, 2]], com_velocity=com_velocity[[a, 2]],
             pad_positions=pads, pad_forces=forces,
             pad_contact=contact,
             touching_links=tuple(touching),

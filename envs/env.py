@@ -166,7 +166,7 @@ class BipedEnv(gym.Env):
         self._balanced_steps = 0
         self._torques[:] = 0.0
         self._reading = self.body.read(self.ground)
-        state = posture.assess(self._reading)
+        state = posture.assess(self._reading, self.task.body_goal)
         self._count_balanced(state)
         self.task.start(self._reading)
         extras = self.task.measure(self._reading, state, self.time)
@@ -201,7 +201,7 @@ class BipedEnv(gym.Env):
             weighted = dict.fromkeys(self.reward_weights, 0.0)
             extras = {}
         else:
-            state = posture.assess(reading)
+            state = posture.assess(reading, self.task.body_goal)
             reason = state.fall_reason if self.terminate_when_fallen else None
             extras = self.task.measure(reading, state, self.time)
             terms = self.task.reward_terms(state, reading, action)
@@ -220,13 +220,16 @@ class BipedEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to make()")
             return None
-        # follow the body along x; a fixed height keeps drops and hops visible
+        # follow the body along its plane's x; a fixed height keeps drops and hops visible; a frontal
+        # body (its x the world's y) is seen from behind
         x = float(self._reading.com[0]) if self._reading is not None else 0.0
-        target = [x, 0.0, CAMERA_HEIGHT + self.terrain.height(x)]
-        view = self._client.computeViewMatrixFromYawPitchRoll(target, CAMERA_DISTANCE, 0.0, -5.0, 0.0, 2)
+        frontal = self.params.plane == "frontal"
+        target = [0.0, x, CAMERA_HEIGHT] if frontal else [x, 0.0, CAMERA_HEIGHT + self.terrain.height(x)]
+        yaw = -90.0 if frontal else 0.0
+        view = self._client.computeViewMatrixFromYawPitchRoll(target, CAMERA_DISTANCE, yaw, -5.0, 0.0, 2)
         projection = self._client.computeProjectionMatrixFOV(60.0, self.width / self.height, 0.05, 50.0)
         if self.render_mode == "human":
-            self._client.resetDebugVisualizerCamera(CAMERA_DISTANCE, 0.0, -5.0, target)
+            self._client.resetDebugVisualizerCamera(CAMERA_DISTANCE, yaw, -5.0, target)
             return None
         _, _, rgba, _, _ = self._client.getCameraImage(self.width, self.height, view, projection,
                                                        renderer=p.ER_TINY_RENDERER)

@@ -67,11 +67,12 @@ class PlanarKinematics:
                 out[seg.name] = (q[0], q[1], seg.angle + q[k], qd[0], qd[1], qd[k])
                 continue
             px, pz, pa, pvx, pvz, pw = out[seg.parent]
-            at = self.params.attach_point(seg)
+            at, lateral = self.params.attach_point(seg), seg.lateral
             k = self._column[seg.joint]
             c, s = math.cos(pa), math.sin(pa)
-            x, z = px + at * c, pz + at * s
-            vx, vz = pvx - at * pw * s, pvz + at * pw * c
+            rx, rz = at * c + lateral * s, at * s - lateral * c  # along the parent's axis, then to its right
+            x, z = px + rx, pz + rz
+            vx, vz = pvx - pw * rz, pvz + pw * rx
             if seg.kind == "prismatic":  # slides along the parent's axis
                 out[seg.name] = (x + q[k] * c, z + q[k] * s, pa,
                                  vx + qd[k] * c - q[k] * pw * s, vz + qd[k] * s + q[k] * pw * c, pw)

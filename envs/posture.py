@@ -30,7 +30,7 @@ SETTLE_TIME = 0.25  # s the posture must hold before it counts as success
 class Posture:
     """The posture figures of one reading (computed once per step)."""
 
-    upright_error: float  # rad, |body angle - pi/2|
+    upright_error: float  # rad, |body angle - its balanced angle| (pi/2: upright)
     cg_offset: float  # m the centre of mass lies outside the support span
     speed: float  # m/s of the centre of mass
     rate: float  # rad/s of the body link
@@ -45,15 +45,16 @@ class Posture:
                 and self.rate < RATE_TOLERANCE)
 
 
-def assess(reading: Reading) -> Posture:
-    """The posture of ``reading`` (see the module docstring)."""
+def assess(reading: Reading, body_goal: float = math.pi / 2) -> Posture:
+    """The posture of ``reading`` (see the module docstring); ``body_goal`` is the body link's
+    balanced angle (upright, or a tilted one-leg equilibrium: bf2d-3link, eq 5.26)."""
     contact = reading.pad_contact.tolist()
     xs = [x for (x, _), c in zip(reading.pad_positions.tolist(), contact) if c]
     if not xs:  # in the air: the support is where the pads are
         xs = reading.pad_positions[:, 0].tolist()
     x, _ = reading.com.tolist()
     vx, vz = reading.com_velocity.tolist()
-    upright = abs(float(reading.link_angles[0]) - math.pi / 2)
+    upright = abs(float(reading.link_angles[0]) - body_goal)
     if reading.touching_links:
         reason = f"fall: {reading.touching_links[0]} touched the ground"
     elif upright > FALL_ANGLE:

@@ -24,6 +24,7 @@ BODY_TASKS: dict[str, tuple[str, ...]] = {
     "b2d-3link": SAGITTAL_BIPED_TASKS,
     "b2d-5link": SAGITTAL_BIPED_TASKS,
     "b2d-7link": SAGITTAL_BIPED_TASKS,
+    "bf2d-3link": ("balance",),  # 6.2.4: shift onto one leg and hold eq 5.26's equilibrium
 }
 # a task name means one class on monopeds and another on bipeds: a monoped's
 # incline is a drop onto the slope, a biped's a walk on it (6.3.4)

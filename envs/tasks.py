@@ -63,6 +63,7 @@ class Task:
     duration = 5.0  # s, the registered time limit
     default_slope_deg = 0.0
     reward_weights = REWARD_WEIGHTS
+    body_goal = math.pi / 2  # rad, the body link's balanced angle (posture.assess): upright
 
     def bind(self, params) -> None:
         """Check the task's parameters against the body it will run on."""
@@ -159,7 +160,10 @@ FREE_EXTENSION = -0.15  # m the lifted leg of an extension biped retracts (singl
 
 
 def free_leg_pose(params, side: str = "right") -> tuple[dict, dict]:
-    """Absolute angles and extensions of a biped's lifted ``side`` leg (single support)."""
+    """Absolute angles and extensions of a biped's lifted ``side`` leg (single support);
+    a body's own ``single_support_pose`` where it has one (bf2d-3link: eq 5.26's goals)."""
+    if params.single_support_pose:
+        return dict(params.single_support_pose), {}
     angles, extensions = {}, {}
     for seg in params.segments:
         if not seg.name.startswith(side + "_"):
@@ -194,7 +198,11 @@ class Balance(Task):
                 raise ValueError(f"support: {params.key} is a monoped (one foot); leave support unset")
             self.support = "single"
         elif self.support is None:
-            self.support = "double"
+            self.support = "single" if params.plane == "frontal" else "double"
+        elif params.plane == "frontal" and self.support != "single":
+            raise ValueError(f"support: {params.key} balances on one leg (6.2.4); leave support unset or 'single'")
+        if self.support == "single":  # a body's own one-leg equilibrium may tilt it (eq 5.26)
+            self.body_goal = dict(params.single_support_pose).get("torso", math.pi / 2)
 
     def initial_state(self, body, terrain, rng):
         if self.support == "double":

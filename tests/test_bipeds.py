@@ -6,8 +6,10 @@ import pytest
 import bipeds
 from bipeds.baselines import reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains, virtual_leg
+from bipeds.baselines.linearize import pin_point
 from bipeds.baselines.lqr import balance_gains
 from bipeds.envs.gait import GaitTracker
+from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.envs.tasks import free_leg_pose
 from bipeds.envs.terrain import Stairs
 from bipeds.train.evaluate import run_episode
@@ -215,3 +217,39 @@ def test_gait_tracker_counts_steps_and_phases():
     # measured from the first touchdown (t = 0.3 s) to the end (2.4 s): six double supports, five singles
     assert metrics["double_support_fraction"] == pytest.approx(0.6 / 2.1, abs=0.01)
     assert metrics["stance_fraction"] == pytest.approx((2 * 0.6 + 1.5) / (2 * 2.1), abs=0.01)
+
+
+def test_frontal_biped_moves_in_the_world_y_z_plane():
+    env = bipeds.make("bf2d-3link", "balance", scenario="still")
+    try:
+        env.reset(seed=0)
+        base = env.unwrapped
+        for _ in range(60):
+            _, _, terminated, _, info = env.step(np.zeros(env.action_space.shape, np.float32))
+        torso = base._client.getLinkState(base.body.id, base.body.link_index["torso"])[0]
+        assert abs(torso[0]) < 1e-6  # nothing moves along the world's x
+        assert info["com"][0] == pytest.approx(torso[1], abs=0.15)  # the model's x is the world's y
+    finally:
+        env.close()
+
+
+def test_frontal_equilibrium_is_eq_5_26():
+    """Body 0.2 rad, free leg -pi/2, and the stance leg leaning until the CG is over the foot (6.2.4)."""
+    params = body_parameters("bf2d-3link")
+    gains = one_foot_gains(params, 1.0 / 120.0)
+    model = gains.model
+    assert model.equilibrium["torso"] == pytest.approx(np.pi / 2 - 0.2)
+    assert model.equilibrium["right_leg"] == pytest.approx(-np.pi / 2)
+    kin = PlanarKinematics(params, ("root_x", "root_z", "root_pitch", "left_hip", "right_hip"))
+    q = kin.joint_vector(0.0, 1.0, dict(model.equilibrium))
+    foot = kin.point(kin.frames(q), *pin_point(params))
+    assert kin.center_of_mass(q, np.zeros(5))[0][0] == pytest.approx(foot[0], abs=1e-6)
+    # the printed K (6.2.4) has this sign pattern: stance hip with body and stance leg, free hip against
+    K = thesis_order(gains, ("torso", "left_leg", "right_leg"), ("left_hip", "right_hip"))
+    assert np.all(np.sign(K) == np.sign([[1, 1, 1, 1, -1, -1], [-1, -1, -1, -1, 1, 1]]))
+
+
+def test_reference_holds_the_frontal_equilibrium():
+    metrics, trajectory = run_reference("bf2d-3link", "balance", scenario="still")
+    assert metrics.is_success
+    assert trajectory.link_angles[-1][0] == pytest.approx(np.pi / 2 - 0.2, abs=0.05)

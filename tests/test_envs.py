@@ -19,7 +19,8 @@ IDS = registered_ids()
 def test_ids_follow_the_naming_scheme():
     assert "bipeds/M2D2Link-Drop-v0" in IDS and "bipeds/M2D4Link-Incline-v0" in IDS
     assert "bipeds/B2D7Link-Stairs-v0" in IDS and "bipeds/B2D3Link-Walk-v0" in IDS
-    assert len(IDS) == 3 * 3 + 3 * 5
+    assert "bipeds/BF2D3Link-Balance-v0" in IDS
+    assert len(IDS) == 3 * 3 + 3 * 5 + 1
     for env_id in IDS:
         walking = env_id.endswith(("Walk-v0", "Stairs-v0")) or (env_id.startswith("bipeds/B") and "Incline" in env_id)
         assert gym.spec(env_id).max_episode_steps == (1440 if walking else 600)

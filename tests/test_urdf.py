@@ -28,6 +28,7 @@ THESIS_TABLES = {
     "b2d-3link-walk": {"torso": (2.0, 2.0), **_legs(leg=(0.5, 0.5))},
     "b2d-5link": {"torso": (2.0, 2.0), **_legs(**_KNEE_LEG)},
     "b2d-7link": {"torso": (2.0, 2.0), **_legs(**_KNEE_LEG, **_FOOT)},
+    "bf2d-3link": {"torso": (2.0, 2.0), "left_leg": (0.5, 1.0), "right_leg": (0.5, 0.5)},  # Table 6.13
 }
 SETS = {body.name: body for body in all_parameter_sets()}
 

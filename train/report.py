@@ -128,7 +128,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     for body, task in tqdm(jobs, desc="reference report"):
         eid = env_id(body, task)
         scenarios = [("random", {"scenario": "random"}, list(range(seed, seed + episodes)))]
-        for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b") else ():
+        for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b2d") else ():
             scenarios.append((label, {"scenario": "random", **variant}, list(range(seed, seed + episodes))))
         named = NAMED_SCENARIOS["walk" if body.startswith("b") and task in WALKING_TASKS else task]
         scenarios += [(name, {"scenario": name}, [seed]) for name in named]

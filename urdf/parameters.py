@@ -55,7 +55,9 @@ class Segment:
     is at zero; the link extends ``length`` from its joint along that angle.
     The link spans ``[start, start + length]`` along that axis (a foot starts
     behind its ankle).  ``attach`` is where its joint sits on the parent, as a
-    distance along the parent's axis; ``None`` means the parent's distal end.
+    distance along the parent's axis; ``None`` means the parent's distal end;
+    ``lateral`` moves the joint off that axis, to its right (a frontal body's
+    hips, either side of the pelvis).
     """
 
     name: str
@@ -69,6 +71,7 @@ class Segment:
     torque_limit: float = 0.0
     damping: float = 0.0
     kind: str = "revolute"  # or "prismatic" (kinematic leg extension)
+    lateral: float = 0.0
 
     @property
     def inertia(self) -> float:
@@ -118,6 +121,10 @@ class BodyParameters:
     pinned_at: str  # where the linearised balance model is pinned (5.8)
     description: str = ""
     variant: str = ""  # which documented parameter set of the body this is ("" = its only one)
+    plane: str = "sagittal"  # or "frontal": the model's x axis is then the world's y (lateral)
+    # single support (``balance(support="single")``): absolute angles of the links it sets
+    # (default: the right leg lifted, see envs.tasks.free_leg_pose)
+    single_support_pose: tuple = ()
 
     @property
     def name(self) -> str:
@@ -289,8 +296,27 @@ B2D_7LINK = BodyParameters(
     pinned_at="left_ankle",
 )
 
+HIP_HALF_WIDTH = 0.1  # m, each frontal hip from the pelvis centre (Fig 4.16's hip spacing is not tabled)
+FRONTAL_BODY_TILT = 0.2  # rad the pelvis line tilts, free hip up, at the equilibrium of eq 5.26 (6.2.4)
+
+BF2D_3LINK = BodyParameters(
+    key="bf2d-3link",
+    thesis="4.2.2 (Figs 4.15, 4.16), 5.10, 6.2.4, Table 6.13",
+    description="frontal-plane biped: body, a 1.0 m stance leg and a 0.5 m (retracted) free leg, 5 DOF",
+    segments=(_torso(2.0, 2.0),
+              Segment("left_leg", 0.5, 1.0, DOWN, "torso", "left_hip", 0.0, torque_limit=250.0,
+                      lateral=HIP_HALF_WIDTH),
+              Segment("right_leg", 0.5, 0.5, DOWN, "torso", "right_hip", 0.0, torque_limit=250.0,
+                      lateral=-HIP_HALF_WIDTH)),
+    pads=(Pad("left_foot_pad", "left_leg"), Pad("right_foot_pad", "right_leg")),
+    pinned_at="left_foot_pad",
+    plane="frontal",
+    # eq 5.26: body 0.2 rad (the free, right hip raised), free leg -pi/2; the stance leg starts upright
+    single_support_pose=(("torso", UP - FRONTAL_BODY_TILT), ("left_leg", DOWN), ("right_leg", DOWN)),
+)
+
 BODIES: dict[str, BodyParameters] = {b.key: b for b in (M2D_2LINK, M2D_3LINK, M2D_4LINK, B2D_3LINK_BALANCE,
-                                                        B2D_5LINK, B2D_7LINK)}
+                                                        B2D_5LINK, B2D_7LINK, BF2D_3LINK)}
 # bodies shipped in more than one documented parameter set, by variant name
 VARIANTS: dict[str, dict[str, BodyParameters]] = {
     "b2d-3link": {"balance": B2D_3LINK_BALANCE, "walk": B2D_3LINK_WALK},
