@@ -163,7 +163,9 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     if media_rows:
         lines += ["## One episode per id", ""]
         for eid, m in media_rows:
-            outcome = "balanced" if m["success"] else "not balanced"
+            walking = eid.split("-")[1] in ("Walk", "Stairs") or (eid.startswith("bipeds/B") and "-Incline-" in eid)
+            outcome = ("walked the distance" if m["success"] else "did not finish") if walking else (
+                "balanced" if m["success"] else "not balanced")
             ttb = "" if m["time_to_balance"] is None else f", balanced from t = {m['time_to_balance']:.2f} s"
             lines += [f"### `{eid}` — {m['scenario']} scenario ({outcome}{ttb})", "",
                       f"![{eid} image sequence]({m['strip']})", "", f"![{eid} response]({m['plot']})", "",
