@@ -29,7 +29,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from bipeds.baselines.dynamics import BodyDynamics
 from bipeds.envs.kinematics import PlanarKinematics
@@ -112,10 +111,7 @@ def _linearise(params, joint_names, free_pose, mass_matrix, gravity) -> LinearMo
         return np.array(columns).T
 
     if free:  # lean the straight stance leg until the centre of mass is over the pin
-        def cg_offset(lean: float) -> float:
-            theta = np.array([equilibrium[n] + (lean if n in chain[:-1] else 0.0) for n in links])
-            return kin.center_of_mass(q_of(theta), np.zeros(len(joint_names)))[0][0]
-        lean = brentq(cg_offset, -0.6, 0.6)
+        lean = kin.balancing_lean({**held, **equilibrium}, chain[:-1], (pin_link, pin_along))
         equilibrium.update({n: equilibrium[n] + lean for n in chain[:-1]})
     theta0 = np.array([equilibrium[n] for n in links])
     T = velocity_map(theta0)

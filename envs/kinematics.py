@@ -122,6 +122,19 @@ class PlanarKinematics:
             M += seg.mass * (J[:2].T @ J[:2]) + seg.inertia * np.outer(J[2], J[2])
         return M
 
+    def balancing_lean(self, angles: dict[str, float], leaning, pin: tuple[str, float]) -> float:
+        """The angle (rad) to turn the ``leaning`` links by, together, so that the centre of mass
+        lies over ``pin`` = (link, distance along it): a stance leg leaned under a one-leg pose
+        (eq 5.26)."""
+        from scipy.optimize import brentq
+
+        def offset(lean: float) -> float:
+            q = self.joint_vector(0.0, 0.0, {**angles, **{n: angles[n] + lean for n in leaning}})
+            frames = self.frames(q)
+            return self.center_of_mass(q, np.zeros(len(q)))[0][0] - self.point(frames, *pin)[0]
+
+        return brentq(offset, -0.6, 0.6)
+
     def angular_momentum_row(self, q: np.ndarray) -> np.ndarray:
         """Row ``a`` with ``a @ qd`` the angular momentum about the centre of mass.
 

@@ -39,3 +39,9 @@ THESIS_DROPS: dict[str, InitialCondition] = {
                                   {"torso": 1.47, "left_thigh": -1.37, "left_shank": -1.77, "left_foot": -0.2,
                                    "right_thigh": -1.37, "right_shank": -1.77, "right_foot": -0.2}),
 }
+
+# balancing test cases given relative to the linearised equilibrium: link -> (angle offset, rate)
+THESIS_BALANCES: dict[str, tuple[str, dict]] = {
+    # Table 6.14: theta_1 (body) 0.05, rate 0.5; theta_2 (stance leg) 0, rate -1.0; theta_3 (free leg) -0.1
+    "bf2d-3link": ("Table 6.14", {"torso": (0.05, 0.5), "left_leg": (0.0, -1.0), "right_leg": (-0.1, 0.0)}),
+}

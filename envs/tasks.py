@@ -29,7 +29,7 @@ import numpy as np
 
 from bipeds.envs import posture
 from bipeds.envs.rewards import tolerance
-from bipeds.envs.scenarios import THESIS_DROPS
+from bipeds.envs.scenarios import THESIS_BALANCES, THESIS_DROPS
 from bipeds.envs.terrain import checked_range
 
 REWARD_WEIGHTS = {"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15}
@@ -177,11 +177,39 @@ def free_leg_pose(params, side: str = "right") -> tuple[dict, dict]:
     return angles, extensions
 
 
+def thesis_balance_state(params, angles: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The joint state of a thesis balancing test case: the one-leg equilibrium (``angles`` with
+    the stance leg leaned until the centre of mass is over its foot, eq 5.26) plus the table's
+    offsets and rates, the stance foot at rest."""
+    from bipeds.envs.kinematics import PlanarKinematics
+
+    _, offsets = THESIS_BALANCES[params.key]
+    names = ("root_x", "root_z", "root_pitch") + tuple(s.joint for s in params.segments if s.joint)
+    kin = PlanarKinematics(params, names)
+    stance = params.segment(next(p.parent for p in params.pads if p.name == params.pinned_at))
+    pin = (stance.name, params.pad_center(params.pads[0])[0] + params.pads[0].radius)
+    angles = dict(angles)
+    lean = kin.balancing_lean(angles, (stance.name,), pin)
+    angles[stance.name] += lean
+    angles = {n: a + offsets.get(n, (0.0, 0.0))[0] for n, a in angles.items()}
+    q = kin.joint_vector(0.0, 3.0, angles)
+    rates = {n: rate for n, (_, rate) in offsets.items()}
+    qd = np.zeros(len(q))
+    for seg in params.segments:  # absolute rates -> joint rates
+        if seg.parent is None:
+            qd[2] = rates.get(seg.name, 0.0)
+        elif seg.joint:
+            qd[names.index(seg.joint)] = rates.get(seg.name, 0.0) - rates.get(seg.parent, 0.0)
+    foot = kin.point(kin.frames(q, qd), *pin)
+    qd[0], qd[1] = -foot[2], -foot[3]  # the hip moves so that the foot stays put
+    return q, qd
+
+
 class Balance(Task):
     """Standing near equilibrium, perturbed and pushed (6.2)."""
 
     name = "balance"
-    scenarios = ("random", "still")
+    scenarios = ("random", "still", "thesis")  # thesis: the test case of a body that has one (Table 6.14)
 
     def __init__(self, scenario: str = "random", push_impulse=(0.1, 0.4), push_time=(1.0, 2.0),
                  reset_noise_scale: float = 0.01, support: str | None = None):
@@ -203,12 +231,17 @@ class Balance(Task):
             raise ValueError(f"support: {params.key} balances on one leg (6.2.4); leave support unset or 'single'")
         if self.support == "single":  # a body's own one-leg equilibrium may tilt it (eq 5.26)
             self.body_goal = dict(params.single_support_pose).get("torso", math.pi / 2)
+        if self.scenario == "thesis" and params.key not in THESIS_BALANCES:
+            raise ValueError(f"scenario 'thesis': the thesis gives a balancing test case only for "
+                             f"{sorted(THESIS_BALANCES)}, not {params.key}; use 'random' or 'still'")
 
     def initial_state(self, body, terrain, rng):
         if self.support == "double":
             angles, extensions = {}, level_extensions(body.params)
         else:
             angles, extensions = free_leg_pose(body.params) if body.params.legs else ({}, {})
+        if self.scenario == "thesis":
+            return self._place(body, terrain, *thesis_balance_state(body.params, angles), 0.0)
         q = body.joint_vector(0.0, 3.0, angles, extensions=extensions)
         qd = np.zeros_like(q)
         if self.scenario == "random":

@@ -253,3 +253,19 @@ def test_reference_holds_the_frontal_equilibrium():
     metrics, trajectory = run_reference("bf2d-3link", "balance", scenario="still")
     assert metrics.is_success
     assert trajectory.link_angles[-1][0] == pytest.approx(np.pi / 2 - 0.2, abs=0.05)
+
+
+def test_frontal_thesis_case_starts_off_the_equilibrium_by_table_6_14():
+    env = bipeds.make("bf2d-3link", "balance", scenario="thesis")
+    try:
+        _, info = env.reset(seed=0)
+        equilibrium = one_foot_gains(body_parameters("bf2d-3link"), env.unwrapped.dt).model.equilibrium
+        for k, (link, offset, rate) in enumerate((("torso", 0.05, 0.5), ("left_leg", 0.0, -1.0),
+                                                   ("right_leg", -0.1, 0.0))):
+            assert info["link_angles"][k] == pytest.approx(equilibrium[link] + offset, abs=1e-6)
+            assert info["link_rates"][k] == pytest.approx(rate, abs=1e-6)
+        assert np.linalg.norm(info["com_velocity"]) > 0.1 and info["pad_contact"][0]
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match="scenario 'thesis'"):
+        bipeds.make("b2d-5link", "balance", scenario="thesis")

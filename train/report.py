@@ -20,6 +20,7 @@ from tqdm import tqdm
 from bipeds.baselines import balance_gains, reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
 from bipeds.envs.registry import BODY_TASKS, env_id
+from bipeds.envs.scenarios import THESIS_BALANCES
 from bipeds.train.evaluate import evaluate, save
 from bipeds.train.gait_report import gait_section
 from bipeds.train.plots import episode_media
@@ -131,6 +132,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
         for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b2d") else ():
             scenarios.append((label, {"scenario": "random", **variant}, list(range(seed, seed + episodes))))
         named = NAMED_SCENARIOS["walk" if body.startswith("b") and task in WALKING_TASKS else task]
+        if task == "balance" and body in THESIS_BALANCES:
+            named = named + ("thesis",)
         scenarios += [(name, {"scenario": name}, [seed]) for name in named]
         for label, kwargs, seeds in scenarios:
             result = evaluate(eid, reference_policy, seeds, kwargs, progress=False)
