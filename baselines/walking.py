@@ -212,7 +212,7 @@ class WalkingReference:
             phase.stance, phase.double, phase.time = phase.swing, True, 0.0
         # while the rear foot touches it is a support whose load ramps to zero (unloading, Fig 5.7)
         rear_down = on_ground[phase.swing] and not phase.lifted
-        goals, strokes = self._goals(q, qd, frames, phase, rear_down)
+        goals, strokes = self._goals(q, qd, frames, phase, rear_down, on_ground[phase.swing])
         supporting = self.params.legs if rear_down else (phase.stance,)
         supports = [pad for side in supporting for pad, row in zip(self._pads[side], self._pad_rows[side])
                     if contact[row]]
@@ -251,7 +251,7 @@ class WalkingReference:
         (x0, z0), (x1, z1) = self._phase.touchdowns
         return math.atan2(z1 - z0, x1 - x0) if abs(x1 - x0) > 0.05 else 0.0
 
-    def _goals(self, q, qd, frames, phase: Phase, rear_down: bool):
+    def _goals(self, q, qd, frames, phase: Phase, rear_down: bool, swing_down: bool):
         """Desired output accelerations ``[(row, y_dd*)]`` and the extension strokes."""
         stance, swing = phase.stance, phase.swing
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
@@ -288,8 +288,9 @@ class WalkingReference:
             if leg.knee is not None:
                 goals.append(self._joint_servo("knee", self.joint_names.index(leg.knee), q, qd,
                                                (now[1], rates[1], 0.0)))
-            else:
-                strokes[leg.extension] = now[1]
+            else:  # an extension touching down does not push on: its servo would launch the body
+                column = self.joint_names.index(leg.extension)
+                strokes[leg.extension] = min(now[1], q[column]) if swing_down else now[1]
         stance_knee = self._legs[stance].knee
         if stance_knee is not None:  # slightly flexed
             goals.append(self._joint_servo("knee", self.joint_names.index(stance_knee), q, qd, (STANCE_KNEE, 0.0, 0.0)))

@@ -90,8 +90,8 @@
       <material name="left_shank_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.25" rpy="0 3.14159265 0"/>
-      <geometry><cylinder radius="0.015" length="0.5"/></geometry>
+      <origin xyz="0 0 -0.21" rpy="0 3.14159265 0"/>
+      <geometry><cylinder radius="0.015" length="0.42"/></geometry>
     </collision>
   </link>
   <joint name="left_knee" type="continuous">
@@ -155,8 +155,8 @@
       <material name="right_shank_colour"><color rgba="0.75 0.55 0.3 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.25" rpy="0 3.14159265 0"/>
-      <geometry><cylinder radius="0.015" length="0.5"/></geometry>
+      <origin xyz="0 0 -0.21" rpy="0 3.14159265 0"/>
+      <geometry><cylinder radius="0.015" length="0.42"/></geometry>
     </collision>
   </link>
   <joint name="right_knee" type="continuous">

@@ -23,6 +23,7 @@ URDF_DIR = Path(__file__).resolve().parent
 PITCH_AXIS = "0 -1 0"
 DRAW_RADIUS = 0.05  # m, radius of the drawn rods (drawing only)
 COLLISION_MARGIN = 0.12  # m kept free at a leg's distal end: a compliant pad sinks this deep on a hard landing
+ANKLE_MARGIN = 0.08  # m of a shank above its ankle without collision geometry
 
 
 def _fmt(*values: float) -> str:
@@ -112,6 +113,8 @@ def segment_link(body: BodyParameters, seg: Segment) -> str:
         end -= COLLISION_MARGIN
     if any(other.parent == seg.name and other.kind == "prismatic" for other in body.segments):
         end -= COLLISION_MARGIN - EXTENSION_RANGE[0]  # the pad retracts into the leg
+    if any(other.parent == seg.name and other.angle == 0.0 for other in body.segments):
+        end -= ANKLE_MARGIN  # a shank stops short of its ankle: the foot's pads, not the shank, meet a tread's edge
     parts += _rod_geometry("collision", seg, seg.start, end, ROD_RADIUS * 0.5, "")
     return _link(seg.name, parts)
 
