@@ -29,12 +29,17 @@ def test_2link_thesis_drop_lands_and_balances():
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "known limitation: starting with the legs trailing (Tables 6.4, 6.6), the zero-angular-momentum "
+    "known limitation: starting with the legs trailing (Table 6.4), the zero-angular-momentum "
     "flight cannot swing the 1 kg leg far enough forward without pitching the 2 kg body ~0.5 rad forward; "
     "the landing then fails (see the issue note)"))
-@pytest.mark.parametrize("body", ["m2d-3link", "m2d-4link"])
-def test_thesis_drop_of_the_jointed_legs(body):
-    assert outcome(body, "drop", scenario="thesis").is_success
+def test_thesis_drop_of_the_3link():
+    assert outcome("m2d-3link", "drop", scenario="thesis").is_success
+
+
+def test_thesis_drop_of_the_4link():
+    """Table 6.6: the body lands pitched ~0.9 rad forward on a crouched leg and its foot, and recovers."""
+    metrics = outcome("m2d-4link", "drop", scenario="thesis")
+    assert metrics.is_success and metrics.distance > 1.5
 
 
 @pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])
