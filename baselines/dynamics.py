@@ -4,7 +4,7 @@
 ``M`` and the bias forces ``h`` (gravity, Coriolis and centrifugal terms) on
 the body's own URDF, loaded in a private DIRECT client with the planar root
 chain (root_x, root_z, root_pitch) as its first joints, so ``q`` is ordered
-as the environment's observation (the client is closed with the object).
+as the environment's observation (the client closes when the object is collected).
 
 :class:`ComputedTorque` inverts them: the actuator forces that give chosen
 output accelerations while the supporting foot pads stay on the ground.
@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 import os
 import tempfile
-import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,8 +35,7 @@ class BodyDynamics:
     """``mass_matrix(q)`` and ``bias(q, qd)`` of ``params`` (see module docstring)."""
 
     def __init__(self, params: BodyParameters):
-        self._client = bullet_client.BulletClient(p.DIRECT)
-        weakref.finalize(self, p.disconnect, physicsClientId=self._client._client)
+        self._client = bullet_client.BulletClient(p.DIRECT)  # disconnects itself when collected
         handle, path = tempfile.mkstemp(suffix=".urdf")
         try:
             with os.fdopen(handle, "w") as f:

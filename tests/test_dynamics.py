@@ -61,3 +61,18 @@ def test_computed_torque_meets_the_demand():
     qdd = np.linalg.solve(K, np.concatenate([solver.S @ u - h, -drift]))[:len(names)]
     for row, value in outputs:
         assert row @ qdd == pytest.approx(value, abs=0.05)
+
+
+def test_models_release_their_clients():
+    import gc
+
+    import pybullet as p
+
+    def connected():
+        return sum(p.isConnected(i) for i in range(256))
+
+    before = connected()
+    for _ in range(20):
+        BodyDynamics(body_parameters("b2d-5link"))
+    gc.collect()
+    assert connected() == before
