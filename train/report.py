@@ -46,6 +46,13 @@ SWEEPS = {
 }
 
 
+# the walking reference: commanded speed and slope (bipeds)
+WALK_SWEEPS = {
+    "target_speed m/s (walk, 2 m)": ("walk", "target_speed", (0.3, 0.5, 0.8, 1.0, 1.2), {"distance": 2.0}),
+    "slope_deg (walk on the incline)": ("incline", "slope_deg", (-5.0, -2.0, 2.0, 5.0, 8.0), {}),
+}
+
+
 def mean_std(mean, std, digits=2) -> str:
     """``mean ± std`` for a table cell, ``-`` when there is no mean."""
     return "-" if mean is None else f"{mean:.{digits}f} ± {std:.{digits}f}"
@@ -84,15 +91,16 @@ def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
 
 
 def _sweep_lines(seed: int) -> list[str]:
-    """Success rates of the reference policy across friction, slope and landing speed."""
+    """Success rates of the reference policy across friction, slope, landing and walking speed."""
     lines = ["## Limits: success over parameter sweeps", "",
              f"{SWEEP_SEEDS} seeded episodes per cell (seeds {seed}-{seed + SWEEP_SEEDS - 1}).", ""]
-    for title, (task, key, values, extra) in tqdm(SWEEPS.items(), desc="sweeps"):
+    for title, (task, key, values, extra) in tqdm({**SWEEPS, **WALK_SWEEPS}.items(), desc="sweeps"):
         lines += [f"### {title}", "", "| body | " + " | ".join(str(v) for v in values) + " |",
                   "|---|" + "---|" * len(values)]
         for body, tasks in BODY_TASKS.items():
-            if task not in tasks or (body.startswith("b") and task in WALKING_TASKS):
-                continue  # a biped's incline is a walk: its slopes are in the walking rows
+            walking = body.startswith("b") and task in WALKING_TASKS
+            if task not in tasks or walking != (title in WALK_SWEEPS):
+                continue  # a biped's incline is a walk: it has its own slope sweep
             cells = []
             for value in values:
                 kwargs = {**extra, key: (value, value) if key.endswith("_range") else value}
