@@ -90,6 +90,18 @@ def _train(args) -> None:
         print(ship(run_dir, args.env_id))
 
 
+def _ship(args) -> None:
+    import yaml
+
+    from bipeds.train.agents import ship
+
+    run_dir = Path(args.run_dir)
+    config = run_dir / "config.yaml"
+    if not config.exists():
+        raise SystemExit(f"run_dir: {run_dir} has no config.yaml; pass the folder a `bipeds train` run wrote")
+    print(ship(run_dir, yaml.safe_load(config.read_text())["env_id"]))
+
+
 def _report(args) -> None:
     from bipeds.train.report import write_html, write_reference_report
 
@@ -141,6 +153,10 @@ def main(argv: list[str] | None = None) -> None:
     training.add_argument("--ship", action="store_true", help="copy the trained agent into the shipped agents")
     training.add_argument("--no-progress", action="store_true")
     training.set_defaults(func=_train)
+
+    shipping = sub.add_parser("ship", help="copy a finished training run's best agent into the shipped agents")
+    shipping.add_argument("run_dir", help="the folder `bipeds train` wrote (runs/<Id>-seed<S>)")
+    shipping.set_defaults(func=_ship)
 
     report = sub.add_parser("report", help="write the reference-policy report and the PPO comparison")
     report.add_argument("--out", default="reports", help="writes OUT/reference and OUT/comparison")
