@@ -151,9 +151,6 @@ class WalkingReference:
         self._pads = {side: [pad for pad in params.pads if pad.name.startswith(side + "_")] for side in params.legs}
         self._pad_rows = {side: [self.layout.pads.index(pad.name) for pad in pads]
                           for side, pads in self._pads.items()}
-        links = {s.name for s in params.segments}
-        # the leg link whose absolute angle the hip servo sets: the thigh, or the whole leg
-        self._thigh = {side: f"{side}_thigh" if f"{side}_thigh" in links else f"{side}_leg" for side in params.legs}
         self._legs = {side: self._leg(side) for side in params.legs}
         self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
         self._time = 0.0
@@ -229,7 +226,7 @@ class WalkingReference:
 
     def _leg_angle(self, frames, side: str) -> tuple[float, float]:
         """Angle (forward of the downward vertical) and rate of ``side``'s hip-to-foot line."""
-        hx, hz, _, hvx, hvz, _ = frames[self._thigh[side]]
+        hx, hz, _, hvx, hvz, _ = frames[self._legs[side].upper]
         points = [self.kin.point(frames, pad.parent, *self.params.pad_center(pad)) for pad in self._pads[side]]
         fx, fz, fvx, fvz = np.mean(points, axis=0)
         a, b, a_rate, b_rate = fx - hx, hz - fz, fvx - hvx, hvz - fvz
@@ -264,7 +261,7 @@ class WalkingReference:
         reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + K_SPEED * (speed - target)
                  + K_SPEED_INTEGRAL * phase.speed_error_integral)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
-        hip = frames[self._thigh[swing]][:2]
+        hip = frames[self._legs[swing].upper][:2]
         touchdown = (float(cg[0]) + reach, self._end_point(frames, stance)[1])
         touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical
         slope = self.slope_estimate()

@@ -28,6 +28,10 @@ MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint
 class BipedEnv(gym.Env):
     """A planar monoped or biped of Troy (1995) on PyBullet.
 
+    Every body moves in one plane: the sagittal x-z plane, or for a frontal
+    body (bf2d-3link) the world's y-z plane, whose y is then the model's x in
+    the observation and in ``info`` (``com``, ``pad_forces``).
+
     **Action** (``Box(-1, 1)``): one entry per actuated revolute joint (in
     ``torque_joint_names`` order, scaled by the body's ``torque_limits`` in
     N m), then one per kinematic leg extension (-1 .. 0 .. 1 mapped linearly

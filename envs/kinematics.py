@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.optimize import brentq
 
 from bipeds.urdf.parameters import BodyParameters
 
@@ -126,8 +127,6 @@ class PlanarKinematics:
         """The angle (rad) to turn the ``leaning`` links by, together, so that the centre of mass
         lies over ``pin`` = (link, distance along it): a stance leg leaned under a one-leg pose
         (eq 5.26)."""
-        from scipy.optimize import brentq
-
         def offset(lean: float) -> float:
             q = self.joint_vector(0.0, 0.0, {**angles, **{n: angles[n] + lean for n in leaning}})
             frames = self.frames(q)

@@ -16,7 +16,10 @@ step; success and falling are defined once, in :mod:`bipeds.envs.posture`.
   (N s, random sign) at a time drawn from ``push_time``; ``"still"`` stands
   exactly upright, unpushed.  A biped stands on both feet
   (``support="double"``) or on its left foot with the right one lifted
-  (``"single"``, 6.2.1-6.2.3 "one foot touching").
+  (``"single"``, 6.2.1-6.2.3 "one foot touching").  The frontal bf2d-3link
+  balances on its left leg about eq 5.26's tilted equilibrium (6.2.4, its
+  ``single_support_pose``); ``"thesis"`` starts it off that equilibrium by
+  Table 6.14's offsets and rates.
 * ``incline`` (6.1): ``drop`` onto a slope (``slope_deg`` defaults to 5);
   the bipeds' incline is a walk (:mod:`bipeds.envs.walking`).
 """
@@ -28,6 +31,7 @@ import math
 import numpy as np
 
 from bipeds.envs import posture
+from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.envs.rewards import tolerance
 from bipeds.envs.scenarios import THESIS_BALANCES, THESIS_DROPS
 from bipeds.envs.terrain import checked_range
@@ -181,8 +185,6 @@ def thesis_balance_state(params, angles: dict) -> tuple[np.ndarray, np.ndarray]:
     """The joint state of a thesis balancing test case: the one-leg equilibrium (``angles`` with
     the stance leg leaned until the centre of mass is over its foot, eq 5.26) plus the table's
     offsets and rates, the stance foot at rest."""
-    from bipeds.envs.kinematics import PlanarKinematics
-
     _, offsets = THESIS_BALANCES[params.key]
     names = ("root_x", "root_z", "root_pitch") + tuple(s.joint for s in params.segments if s.joint)
     kin = PlanarKinematics(params, names)
