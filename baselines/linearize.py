@@ -72,15 +72,6 @@ def free_links(params: BodyParameters) -> tuple[str, ...]:
                  if s.length > 0.0 and s.name not in chain and s.angle != 0.0)
 
 
-def pin_point(params: BodyParameters) -> tuple[str, float]:
-    """(link, distance along its axis) of the pinned point: a pad's tip or a joint."""
-    for pad in params.pads:
-        if pad.name == params.pinned_at:
-            return pad.parent, params.pad_center(pad)[0] + pad.radius
-    seg = next(s for s in params.segments if s.joint == params.pinned_at)
-    return seg.name, 0.0
-
-
 def pinned_model(params: BodyParameters, free_pose: tuple = ()) -> LinearModel:
     """The thesis' pinned-foot linear model of ``params`` (see module docstring).
 
@@ -97,7 +88,7 @@ def _linearise(params, joint_names, free_pose, mass_matrix, gravity) -> LinearMo
     links = chain + free
     equilibrium = {name: free_pose.get(name, params.segment(name).angle) for name in links}
     held = {s.name: s.angle for s in params.segments if s.length > 0.0 and s.name not in links}
-    pin_link, pin_along = pin_point(params)
+    pin_link, pin_along = params.pin_point()
     column = {name: k for k, name in enumerate(joint_names)}
 
     def q_of(theta: np.ndarray) -> np.ndarray:

@@ -16,7 +16,6 @@ import math
 import numpy as np
 
 from bipeds.baselines.landing import touchdown_angle
-from bipeds.baselines.linearize import pin_point
 from bipeds.baselines.lqr import balance_gains
 from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.envs.scenarios import THESIS_DROPS
@@ -53,7 +52,7 @@ class MonopedReference:
         model = self.gains.model
         self._input_rows = [self.torque_joint_names.index(j) for j in model.inputs]
         self._equilibrium = np.array([v for link in model.links for v in (model.equilibrium[link], 0.0)])
-        self.pin_link, self.pin_along = pin_point(params)
+        self.pin_link, self.pin_along = params.pin_point()
         self.foot_links = tuple(s.name for s in params.segments if s.parent is not None and s.angle == 0.0)
         self._joint_child = {s.joint: s.name for s in params.segments if s.joint}
         self._knee_joints = [self.joint_names.index(s.joint) for s in params.segments

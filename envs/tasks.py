@@ -31,7 +31,6 @@ import math
 import numpy as np
 
 from bipeds.envs import posture
-from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.envs.rewards import tolerance
 from bipeds.envs.scenarios import THESIS_BALANCES, THESIS_DROPS
 from bipeds.envs.terrain import checked_range
@@ -181,27 +180,24 @@ def free_leg_pose(params, side: str = "right") -> tuple[dict, dict]:
     return angles, extensions
 
 
-def thesis_balance_state(params, angles: dict) -> tuple[np.ndarray, np.ndarray]:
+def thesis_balance_state(body, angles: dict) -> tuple[np.ndarray, np.ndarray]:
     """The joint state of a thesis balancing test case: the one-leg equilibrium (``angles`` with
     the stance leg leaned until the centre of mass is over its foot, eq 5.26) plus the table's
     offsets and rates, the stance foot at rest."""
+    params, kin = body.params, body.kinematics
     _, offsets = THESIS_BALANCES[params.key]
-    names = ("root_x", "root_z", "root_pitch") + tuple(s.joint for s in params.segments if s.joint)
-    kin = PlanarKinematics(params, names)
-    stance = params.segment(next(p.parent for p in params.pads if p.name == params.pinned_at))
-    pin = (stance.name, params.pad_center(params.pads[0])[0] + params.pads[0].radius)
+    pin = params.pin_point()
     angles = dict(angles)
-    lean = kin.balancing_lean(angles, (stance.name,), pin)
-    angles[stance.name] += lean
+    angles[pin[0]] += kin.balancing_lean(angles, (pin[0],), pin)
     angles = {n: a + offsets.get(n, (0.0, 0.0))[0] for n, a in angles.items()}
     q = kin.joint_vector(0.0, 3.0, angles)
     rates = {n: rate for n, (_, rate) in offsets.items()}
     qd = np.zeros(len(q))
     for seg in params.segments:  # absolute rates -> joint rates
         if seg.parent is None:
-            qd[2] = rates.get(seg.name, 0.0)
+            qd[body.joint_names.index("root_pitch")] = rates.get(seg.name, 0.0)
         elif seg.joint:
-            qd[names.index(seg.joint)] = rates.get(seg.name, 0.0) - rates.get(seg.parent, 0.0)
+            qd[body.joint_names.index(seg.joint)] = rates.get(seg.name, 0.0) - rates.get(seg.parent, 0.0)
     foot = kin.point(kin.frames(q, qd), *pin)
     qd[0], qd[1] = -foot[2], -foot[3]  # the hip moves so that the foot stays put
     return q, qd
@@ -243,7 +239,7 @@ class Balance(Task):
         else:
             angles, extensions = free_leg_pose(body.params) if body.params.legs else ({}, {})
         if self.scenario == "thesis":
-            return self._place(body, terrain, *thesis_balance_state(body.params, angles), 0.0)
+            return self._place(body, terrain, *thesis_balance_state(body, angles), 0.0)
         q = body.joint_vector(0.0, 3.0, angles, extensions=extensions)
         qd = np.zeros_like(q)
         if self.scenario == "random":

@@ -6,7 +6,6 @@ import pytest
 import bipeds
 from bipeds.baselines import reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains, virtual_leg
-from bipeds.baselines.linearize import pin_point
 from bipeds.baselines.lqr import balance_gains
 from bipeds.envs.gait import GaitTracker
 from bipeds.envs.kinematics import PlanarKinematics
@@ -242,7 +241,7 @@ def test_frontal_equilibrium_is_eq_5_26():
     assert model.equilibrium["right_leg"] == pytest.approx(-np.pi / 2)
     kin = PlanarKinematics(params, ("root_x", "root_z", "root_pitch", "left_hip", "right_hip"))
     q = kin.joint_vector(0.0, 1.0, dict(model.equilibrium))
-    foot = kin.point(kin.frames(q), *pin_point(params))
+    foot = kin.point(kin.frames(q), *params.pin_point())
     assert kin.center_of_mass(q, np.zeros(5))[0][0] == pytest.approx(foot[0], abs=1e-6)
     # the printed K (6.2.4) has this sign pattern: stance hip with body and stance leg, free hip against
     K = thesis_order(gains, ("torso", "left_leg", "right_leg"), ("left_hip", "right_hip"))

@@ -162,6 +162,14 @@ class BodyParameters:
         along = self.segment(pad.parent).end - pad.radius if pad.along is None else pad.along
         return along, pad.below
 
+    def pin_point(self) -> tuple[str, float]:
+        """(link, distance along its axis) of the point ``pinned_at`` names: a pad's tip or a joint (5.8)."""
+        for pad in self.pads:
+            if pad.name == self.pinned_at:
+                return pad.parent, self.pad_center(pad)[0] + pad.radius
+        seg = next(s for s in self.segments if s.joint == self.pinned_at)
+        return seg.name, 0.0
+
     def with_changes(self, masses: dict | None = None, lengths: dict | None = None) -> "BodyParameters":
         """A copy with some link masses / lengths replaced, each validated."""
         names = [s.name for s in self.segments if s.mass > EXTENSION_MASS]
