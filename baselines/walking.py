@@ -253,8 +253,7 @@ class WalkingReference:
         stance, swing = phase.stance, phase.swing
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
         speed, target = float(cg_velocity[0]), self.target_speed(self._time)
-        foot_x, foot_z = self._foot(frames, stance)
-        height = max(float(cg[1]) - foot_z, 0.1)
+        height = max(float(cg[1]) - self._foot(frames, stance)[1], 0.1)
         if abs(speed - target) < 0.5 * target:  # integrating only near the command: no wind-up while starting
             phase.speed_error_integral = float(np.clip(phase.speed_error_integral + (speed - target) * self.dt,
                                                        -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))

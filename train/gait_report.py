@@ -82,6 +82,17 @@ def joint_paths(trajectory, facts, cycle):
     return {name: (np.array(p) - [hip[0, 0], 0.0]) / [step_length, hip_height] for name, p in points.items()}
 
 
+def save_figure(fig, ax, path: Path, xlabel: str, ylabel: str) -> None:
+    """Label, legend and grid ``ax``, write ``fig`` to ``path`` and close it."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def gait_section(out: Path, seed: int = 0) -> list[str]:
     """Markdown lines (and figures in ``out``) comparing each walker's gait with the human figures."""
     out = Path(out)
@@ -120,26 +131,15 @@ def gait_section(out: Path, seed: int = 0) -> list[str]:
         for body, (curve, count) in curves.items():
             ax.plot(np.linspace(0, 100, CYCLE_POINTS), curve, label=f"{body} ({count} cycles)")
         ax.axhline(1.3, color="k", ls=":", label="human peak ~1.3 BW (6.6.3)")
-        ax.set_xlabel("cycle of the left leg [%] (touchdown to touchdown)")
-        ax.set_ylabel("vertical ground reaction [body weights]")
-        ax.legend(fontsize=8)
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(out / "gait-grf.png", dpi=90)
-        plt.close(fig)
+        save_figure(fig, ax, out / "gait-grf.png", "cycle of the left leg [%] (touchdown to touchdown)",
+                    "vertical ground reaction [body weights]")
         lines += ["![vertical ground reaction over a cycle](gait-grf.png)", ""]
     if paths is not None:
         fig, ax = plt.subplots(figsize=(7, 4))
         for name, points in paths.items():
             ax.plot(points[:, 0], points[:, 1], label=name)
-        ax.set_xlabel("forward position / step length")
-        ax.set_ylabel("height / hip height")
         ax.set_title("b2d-7link left leg over one stride (cf. Fig 6.67)")
-        ax.legend(fontsize=8)
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(out / "gait-7link-paths.png", dpi=90)
-        plt.close(fig)
+        save_figure(fig, ax, out / "gait-7link-paths.png", "forward position / step length", "height / hip height")
         lines += ["![b2d-7link hip, knee and ankle paths](gait-7link-paths.png)", "",
                   "The thesis compares these traces with a digitised human stride (Fig 6.67, from its reference "
                   "[60]); that data is not reproduced here, so the figure shows the model's side only.", ""]

@@ -19,8 +19,9 @@ from tqdm import tqdm
 
 from bipeds.baselines import balance_gains, reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
-from bipeds.envs.registry import BODY_TASKS, env_id
+from bipeds.envs.registry import BODY_TASKS, env_id, task_class
 from bipeds.envs.scenarios import THESIS_BALANCES
+from bipeds.envs.walking import Walk
 from bipeds.train.evaluate import evaluate, save
 from bipeds.train.gait_report import gait_section
 from bipeds.train.plots import episode_media
@@ -28,7 +29,6 @@ from bipeds.urdf.parameters import body_parameters
 
 NAMED_SCENARIOS = {"drop": ("thesis", "still"), "incline": ("thesis", "still"), "balance": ("still",),
                    "walk": ("still",), "stairs": ("still",)}
-WALKING_TASKS = ("walk", "incline", "stairs")
 # the bipeds' other task settings the report also runs (default first: balance on both feet, walking
 # uphill at 5 deg, stairs down)
 BIPED_VARIANTS = {"balance": (("random, one foot", {"support": "single"}),),
@@ -51,6 +51,11 @@ WALK_SWEEPS = {
     "target_speed m/s (walk, 2 m)": ("walk", "target_speed", (0.3, 0.5, 0.8, 1.0, 1.2), {"distance": 2.0}),
     "slope_deg (walk on the incline)": ("incline", "slope_deg", (-5.0, -2.0, 2.0, 5.0, 8.0), {}),
 }
+
+
+def is_walk(body: str, task: str) -> bool:
+    """Whether ``task`` on ``body`` is a walk (a biped's incline is one; a monoped's is a drop)."""
+    return issubclass(task_class(body, task), Walk)
 
 
 def mean_std(mean, std, digits=2) -> str:
@@ -98,8 +103,7 @@ def _sweep_lines(seed: int) -> list[str]:
         lines += [f"### {title}", "", "| body | " + " | ".join(str(v) for v in values) + " |",
                   "|---|" + "---|" * len(values)]
         for body, tasks in BODY_TASKS.items():
-            walking = body.startswith("b") and task in WALKING_TASKS
-            if task not in tasks or walking != (title in WALK_SWEEPS):
+            if task not in tasks or is_walk(body, task) != (title in WALK_SWEEPS):
                 continue  # a biped's incline is a walk: it has its own slope sweep
             cells = []
             for value in values:
@@ -139,7 +143,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
         scenarios = [("random", {"scenario": "random"}, list(range(seed, seed + episodes)))]
         for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b2d") else ():
             scenarios.append((label, {"scenario": "random", **variant}, list(range(seed, seed + episodes))))
-        named = NAMED_SCENARIOS["walk" if body.startswith("b") and task in WALKING_TASKS else task]
+        named = NAMED_SCENARIOS["walk" if is_walk(body, task) else task]
         if task == "balance" and body in THESIS_BALANCES:
             named = named + ("thesis",)
         scenarios += [(name, {"scenario": name}, [seed]) for name in named]
@@ -150,7 +154,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
             save(result, out / "data" / f"{eid.split('/')[1]}-{stem}.json")
             rows.append(f"| `{eid}` | {label} | {len(seeds)} | {result_cells(result)} | {walk_cells(result)} |")
         if media:
-            media_rows.append((eid, _media(eid, named[0], seed, out)))
+            media_rows.append((eid, is_walk(body, task), _media(eid, named[0], seed, out)))
 
     lines = [
         "# Reference-policy evaluation report", "",
@@ -173,8 +177,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                   f"closed-loop poles: {np.array2string(gains.closed_loop_poles, precision=2, max_line_width=120)}", ""]
     if media_rows:
         lines += ["## One episode per id", ""]
-        for eid, m in media_rows:
-            walking = eid.split("-")[1] in ("Walk", "Stairs") or (eid.startswith("bipeds/B") and "-Incline-" in eid)
+        for eid, walking, m in media_rows:
             outcome = ("walked the distance" if m["success"] else "did not finish") if walking else (
                 "balanced" if m["success"] else "not balanced")
             ttb = "" if m["time_to_balance"] is None else f", balanced from t = {m['time_to_balance']:.2f} s"
