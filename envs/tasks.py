@@ -41,12 +41,18 @@ STILL_DROP_RAISE = 0.5  # m the "still" drop is raised above the thesis height
 
 
 def reward_terms(state: posture.Posture, action: np.ndarray) -> dict[str, float]:
-    """Unweighted tolerance terms in [0, 1] for balancing (all tasks here)."""
+    """Unweighted tolerance terms in [0, 1] for balancing (all tasks here).
+
+    They reward what success asks for (:mod:`~bipeds.envs.posture`): the centre
+    of mass over a pad *on the ground* (in the air it earns nothing, so hopping
+    in place does not pay), and both the centre of mass and the body link still.
+    """
     effort = math.sqrt(float(action @ action) / len(action)) if len(action) else 0.0
     return {
         "upright": tolerance(state.upright_error, (0.0, 0.05), margin=0.5),
-        "over_support": tolerance(state.cg_offset, (0.0, 0.02), margin=0.3),
-        "still": tolerance(state.speed, (0.0, 0.05), margin=1.0),
+        "over_support": tolerance(state.cg_offset, (0.0, 0.02), margin=0.3) if state.supported else 0.0,
+        "still": (tolerance(state.speed, (0.0, 0.05), margin=1.0)
+                  * tolerance(state.rate, (0.0, 0.1), margin=2.0)),
         "effort": tolerance(effort, (0.0, 0.0), margin=1.0),
     }
 

@@ -91,6 +91,19 @@ def test_reward_terms_sum_to_the_reward_and_lie_in_unit_interval(env_id):
         env.close()
 
 
+def test_balancing_reward_pays_only_for_what_success_asks():
+    from bipeds.envs.posture import Posture
+    from bipeds.envs.tasks import reward_terms
+
+    standing = Posture(0.0, 0.0, 0.0, 0.0, True, None)
+    hopping = Posture(0.0, 0.0, 0.0, 0.0, False, None)
+    spinning = Posture(0.0, 0.0, 0.0, 2.1, True, None)  # 0.1 rad/s bound + 2 rad/s margin
+    still = reward_terms(standing, np.zeros(2))
+    assert still == {"upright": 1.0, "over_support": 1.0, "still": 1.0, "effort": 1.0}
+    assert reward_terms(hopping, np.zeros(2))["over_support"] == 0.0
+    assert reward_terms(spinning, np.zeros(2))["still"] == pytest.approx(0.1)
+
+
 def test_info_carries_the_physical_state():
     env = bipeds.make("m2d-4link", "balance", scenario="still")
     policy = reference_policy(env)

@@ -19,3 +19,16 @@ default:
   eval_freq: 20000          # environment steps between evaluations
   eval_episodes: 10
   checkpoint_freq: 100000
+
+# The balancing tasks (drop, balance) pay only for a still body over a pad on the
+# ground (bipeds.envs.tasks.reward_terms); these agents get 600k steps.
+bipeds/M2D2Link-Drop-v0: {total_timesteps: 600000}
+bipeds/M2D2Link-Balance-v0: {total_timesteps: 600000}
+bipeds/M2D3Link-Drop-v0: {total_timesteps: 600000}
+bipeds/M2D3Link-Balance-v0: {total_timesteps: 600000}
+bipeds/M2D4Link-Drop-v0: {total_timesteps: 600000}
+bipeds/M2D4Link-Balance-v0: {total_timesteps: 600000}
+# the bipeds stand with a few N m at the hips: exploration std 0.03 of the
+# 250 N m limit (7.5 N m) instead of 0.22 (55 N m) let them keep their feet
+bipeds/B2D5Link-Balance-v0: {total_timesteps: 600000, log_std_init: -3.5}
+bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -3.5}
