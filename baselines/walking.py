@@ -5,7 +5,9 @@ a touchdown: the front leg loading, the rear one unloading, its share of the
 weight ramped to zero) and *single support* (the stance leg carrying the
 body; the rear foot first lifted off, its knee folded or its extension
 retracted, then *swing* and *extension*: the foot carried on a lifted path
-to its touchdown point).  A touchdown of the swing foot swaps the legs.
+to its touchdown point).  A touchdown of the swing foot swaps the legs: after
+``MIN_SWING_TIME``, or at once if the stance foot has left the ground and the
+swing foot carries the body alone.
 
 Goals chosen by the state machine (the regulator method of 5.7.3):
 
@@ -20,6 +22,9 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   5.7.4);
 * knees: the stance knee slightly flexed, the swing knee as its path needs;
   a swing foot level with the ground; the stance ankle passive;
+* extensions (b2d-3link): a loaded one lengthens at most
+  ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
+  into the air);
 * the stance leg is not servoed: it is swept by the body falling over it
   (5.7), so v = L_step f_step (5.20) follows from the placement.
 
@@ -52,6 +57,7 @@ DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
 CLEARANCE = 0.08  # m the swing foot rises above the line from liftoff to touchdown
 REACH_DOWN = 0.3  # m per unit of swing phase the foot keeps reaching down after its touchdown point
 EXTENSION_SPEED = 1.0  # m/s an extension's stroke goal moves at most
+LOADED_EXTENSION_SPEED = 0.1  # m/s at most for an extension whose foot bears weight: faster launches the body
 MIN_SPAN = 0.15  # rad, the least stance-leg travel a swing phase is spread over
 MAX_SWING_TIME = 0.6  # s within which every swing reaches its touchdown point
 MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
@@ -62,7 +68,8 @@ K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
 MAX_REACH = 0.3  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
-TORQUE_CAP = 80.0  # N m the walker uses at most per joint: an inconsistent contact guess cannot fling a leg
+TORQUE_CAP = 2.0  # body weights x leg lengths of torque the walker uses at most per joint (~80 N m on the
+#                   5- and 7-link, 30 N m on the 3-link's 0.5 m legs): an inconsistent contact guess cannot fling a leg
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
 
@@ -204,7 +211,8 @@ class WalkingReference:
             phase.lifted, phase.swing_time = True, 0.0
             phase.liftoff_point = self._end_point(frames, phase.swing)
             phase.stance_angle = self._leg_angle(frames, phase.stance)[0]
-        elif not phase.double and phase.lifted and phase.swing_time >= MIN_SWING_TIME and on_ground[phase.swing]:
+        elif (not phase.double and phase.lifted and on_ground[phase.swing]
+              and (phase.swing_time >= MIN_SWING_TIME or not on_ground[phase.stance])):  # early, if it bears alone
             phase.touchdowns = (phase.touchdowns + [self._foot(frames, phase.swing)])[-2:]
             phase.stance, phase.double, phase.time = phase.swing, True, 0.0
         # while the rear foot touches it is a support whose load ramps to zero (unloading, Fig 5.7)
@@ -220,7 +228,7 @@ class WalkingReference:
         passive = [self.torque_joint_names.index(f"{side}_ankle") for side in (phase.stance,)
                    if f"{side}_ankle" in self.torque_joint_names]
         forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
-        limits = np.minimum(self._limits, TORQUE_CAP)
+        limits = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
         action = np.clip(forces[: len(self.torque_joint_names)], -limits, limits) / self._limits
         return np.concatenate([action, strokes])
 
@@ -242,11 +250,11 @@ class WalkingReference:
         return tuple(np.mean(points, axis=0))
 
     def slope_estimate(self) -> float:
-        """Ground slope (rad) between the last two touchdowns."""
+        """Ground slope (rad) between the last two touchdowns, whichever lies ahead."""
         if len(self._phase.touchdowns) < 2:
             return 0.0
         (x0, z0), (x1, z1) = self._phase.touchdowns
-        return math.atan2(z1 - z0, x1 - x0) if abs(x1 - x0) > 0.05 else 0.0
+        return math.atan((z1 - z0) / (x1 - x0)) if abs(x1 - x0) > 0.05 else 0.0
 
     def _goals(self, q, qd, frames, phase: Phase, rear_down: bool, swing_down: bool):
         """Desired output accelerations ``[(row, y_dd*)]`` and the extension strokes."""
@@ -298,9 +306,10 @@ class WalkingReference:
                 strokes[rear.extension] = EXTENSION_RANGE[0]
         if f"{swing}_foot" in frames and not phase.double:  # the swing foot level with the ground
             goals.append(self._servo("foot", f"{swing}_foot", frames, (slope, 0.0, 0.0)))
+        loaded = {self._legs[stance].extension, self._legs[swing].extension if phase.double else None}
         for joint, stroke in strokes.items():  # slewed: a loaded extension snapping shut would kick the body
             column = self.joint_names.index(joint)
-            step = EXTENSION_SPEED * self.dt
+            step = (LOADED_EXTENSION_SPEED if joint in loaded else EXTENSION_SPEED) * self.dt
             strokes[joint] = float(np.clip(stroke, q[column] - step, q[column] + step))
             goals.append(self._joint_servo("extension", column, q, qd, (strokes[joint], 0.0, 0.0)))
         return goals, np.array([stroke / EXTENSION_RANGE[1] for stroke in strokes.values()])

@@ -98,11 +98,15 @@ def run_reference(body, task, seed=0, **kwargs):
         env.close()
 
 
-@pytest.mark.parametrize("body", ["b2d-5link", "b2d-7link"])
-def test_reference_walks_from_standing(body):
+@pytest.mark.parametrize("body, steps, step_length", [
+    ("b2d-3link", 24, (0.1, 0.3)),  # 0.5 m legs (Table 6.16): short quick steps
+    ("b2d-5link", 12, (0.25, 0.6)),
+    ("b2d-7link", 12, (0.25, 0.6)),
+])
+def test_reference_walks_from_standing(body, steps, step_length):
     metrics, _ = run_reference(body, "walk")
     assert metrics.is_success and not metrics.fell
-    assert metrics.gait["step_count"] >= 12 and 0.25 < metrics.gait["step_length"] < 0.6
+    assert metrics.gait["step_count"] >= steps and step_length[0] < metrics.gait["step_length"] < step_length[1]
     assert metrics.speed_error < 0.1 * 0.5
 
 
@@ -119,6 +123,12 @@ def test_reference_follows_a_speed_change():
 def test_reference_walks_uphill(body):
     metrics, _ = run_reference(body, "incline", slope_deg=5.0)
     assert metrics.is_success
+
+
+def test_reference_descends_stairs():
+    metrics, trajectory = run_reference("b2d-7link", "stairs", direction="down")
+    assert metrics.is_success
+    assert trajectory.com[-1][1] < trajectory.com[0][1] - 5 * 0.05 + 0.1  # a flight (5 x 5 cm) lower
 
 
 def test_reference_climbs_stairs():
