@@ -1,12 +1,15 @@
-"""Environment steps per second: each monoped id, the same stepping done raw in
-PyBullet, and Gymnasium's MuJoCo Walker2d-v5, measured side by side.
+"""Environment steps per second: each registered id, the same stepping done raw in
+PyBullet (with and without the state queries an env must make), and
+Gymnasium's MuJoCo Walker2d-v5, measured side by side.
 
     python benchmarks/step_rate.py [--steps 20000]
 
 The raw loop steps the same world with only what any PyBullet env must do per
 control step: set the joint torques before each of the ``frame_skip`` physics
-steps (PyBullet clears them after every step) and read the joint states once.  Prints steps/s and the ratio
-env / raw and env / Walker2d-v5.
+steps (PyBullet clears them after every step) and read the joint states
+once.  Prints steps/s, the ratios env / raw and env / Walker2d-v5, and the
+"reads cap": raw with the queries / raw, the most any env that reads the
+state can reach.
 """
 
 from __future__ import annotations
@@ -41,11 +44,14 @@ def env_rate(env_id: str, steps: int, unwrapped: bool = False) -> tuple[float, l
     return rate, resets
 
 
-def raw_rate(env_id: str, steps: int, resets: list[int]) -> float:
+def raw_rate(env_id: str, steps: int, resets: list[int], reads: bool = False) -> float:
     """The same world (the env's own client, ground, body, pad compliance and
     initial state) stepped with bare PyBullet calls: torques before each of the
     ``frame_skip`` physics steps, one joint-state read per control step, and a
-    ``restoreState`` wherever the env reset."""
+    ``restoreState`` wherever the env reset.  ``reads``: also the two other
+    PyBullet queries the env makes per step (link states with velocities, for
+    the centre of mass and the pads; contact points, for the ground forces), so
+    the rate is the ceiling of any env that reports that state."""
     env = gym.make(env_id).unwrapped
     env.reset(seed=0)
     client, body = env._client, env.body
@@ -60,6 +66,9 @@ def raw_rate(env_id: str, steps: int, resets: list[int]) -> float:
             client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
             client.stepSimulation()
         client.getJointStates(body.id, body.movable)
+        if reads:
+            client.getLinkStates(body.id, body._read_links, computeLinkVelocity=1)
+            client.getContactPoints(bodyA=body.id, bodyB=env.ground)
         if k in reset_at:
             client.restoreState(start_state)
     rate = steps / (time.perf_counter() - start)
@@ -93,13 +102,16 @@ def main() -> None:
     walker = walker_rate(args.steps)
     if walker:
         print(f"{'Walker2d-v5 (MuJoCo, gym.make)':40s} {walker:9.0f} steps/s")
-    print(f"{'id':32s} {'env':>9s} {'unwrapped':>10s} {'raw':>9s} {'env/raw':>8s} {'unwr/raw':>9s} {'env/walker':>10s}")
+    print(f"{'id':32s} {'env':>9s} {'unwrapped':>10s} {'raw':>9s} {'raw+reads':>10s} {'env/raw':>8s} "
+          f"{'unwr/raw':>9s} {'reads cap':>9s} {'env/walker':>10s}")
     for env_id in registered_ids():
         env, resets = env_rate(env_id, args.steps)
         bare, _ = env_rate(env_id, args.steps, unwrapped=True)
         raw = raw_rate(env_id, args.steps, resets)
+        read = raw_rate(env_id, args.steps, resets, reads=True)
         versus = f"{env / walker:10.2f}" if walker else f"{'-':>10s}"
-        print(f"{env_id:32s} {env:9.0f} {bare:10.0f} {raw:9.0f} {env / raw:8.2f} {bare / raw:9.2f} {versus}")
+        print(f"{env_id:32s} {env:9.0f} {bare:10.0f} {raw:9.0f} {read:10.0f} {env / raw:8.2f} "
+              f"{bare / raw:9.2f} {read / raw:9.2f} {versus}")
 
 
 if __name__ == "__main__":
