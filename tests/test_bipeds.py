@@ -1,5 +1,7 @@
 """The planar bipeds: their tasks, terrain, gait measurement and reference policies."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -108,6 +110,18 @@ def test_reference_walks_from_standing(body, steps, step_length):
     assert metrics.is_success and not metrics.fell
     assert metrics.gait["step_count"] >= steps and step_length[0] < metrics.gait["step_length"] < step_length[1]
     assert metrics.speed_error < 0.1 * 0.5
+
+
+def test_walker_reads_the_slope_from_its_last_two_footholds():
+    env = bipeds.make("b2d-5link", "walk")
+    walker = reference_policy(env)
+    try:
+        walker._phase.touchdowns = [(0.0, 0.0), (0.4, 0.04)]  # a step forward and up
+        assert walker.slope_estimate() == pytest.approx(math.atan(0.1))
+        walker._phase.touchdowns = [(0.4, 0.0), (0.2, 0.02)]  # a step back onto higher ground: downhill ahead
+        assert walker.slope_estimate() == pytest.approx(-math.atan(0.1))
+    finally:
+        env.close()
 
 
 def test_reference_follows_a_speed_change():
