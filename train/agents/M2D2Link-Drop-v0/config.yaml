@@ -6,7 +6,7 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 400000
+  total_timesteps: 600000
   policy: MlpPolicy
   net_arch:
   - 64
@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 277.3995298
+  return_mean: 192.13370500000002
   success_rate: 0.0
-  timesteps: 260000
+  timesteps: 520000

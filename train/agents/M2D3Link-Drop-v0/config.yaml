@@ -6,7 +6,7 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 400000
+  total_timesteps: 600000
   policy: MlpPolicy
   net_arch:
   - 64
@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 209.2789545
+  return_mean: 139.35750760000002
   success_rate: 0.0
-  timesteps: 280000
+  timesteps: 80000

@@ -6,7 +6,7 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 400000
+  total_timesteps: 600000
   policy: MlpPolicy
   net_arch:
   - 64
@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 598.3755547000001
-  success_rate: 0.9
-  timesteps: 220000
+  return_mean: 597.4533748
+  success_rate: 1.0
+  timesteps: 300000

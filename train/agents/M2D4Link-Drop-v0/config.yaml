@@ -6,7 +6,7 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 400000
+  total_timesteps: 600000
   policy: MlpPolicy
   net_arch:
   - 64
@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 512.6964635
-  success_rate: 0.0
-  timesteps: 340000
+  return_mean: 510.2141076
+  success_rate: 0.6
+  timesteps: 580000
