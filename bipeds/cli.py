@@ -105,8 +105,13 @@ def _ship(args) -> None:
 def _report(args) -> None:
     from bipeds.train.report import write_html, write_reference_report
 
+    if args.reference_only and args.comparison_only:
+        raise SystemExit("bipeds report: --reference-only and --comparison-only exclude each other")
     out = Path(args.out)
-    pages = [write_reference_report(out / "reference", episodes=args.episodes, seed=args.seed, media=not args.no_media)]
+    pages = []
+    if not args.comparison_only:
+        pages.append(write_reference_report(out / "reference", episodes=args.episodes, seed=args.seed,
+                                            media=not args.no_media))
     if not args.reference_only:
         from bipeds.train.comparison import write_comparison
 
@@ -162,6 +167,8 @@ def main(argv: list[str] | None = None) -> None:
     report.add_argument("--out", default="reports", help="writes OUT/reference and OUT/comparison")
     report.add_argument("--ppo-episodes", type=int, default=20, help="held-out episodes per shipped agent")
     report.add_argument("--reference-only", action="store_true", help="skip the PPO comparison")
+    report.add_argument("--comparison-only", action="store_true",
+                        help="only the PPO comparison (after shipping an agent)")
     report.add_argument("--episodes", type=int, default=10, help="seeded episodes of each id's random scenario")
     report.add_argument("--seed", type=int, default=0, help="first seed")
     report.add_argument("--no-media", action="store_true", help="skip plots and GIFs")

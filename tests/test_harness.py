@@ -73,3 +73,12 @@ def test_cli_evaluates_a_shipped_agent(tmp_path):
     assert {"seed", "is_success", "return", "length"} <= set(data["episodes"][0])
     missing = run_cli("eval", "bipeds/M2D3Link-Incline-v0", "--policy", "ppo", "--episodes", "1")
     assert missing.returncode == 2 and "no shipped agent" in missing.stderr
+
+
+def test_comparison_gives_speed_error_and_energy_per_metre_for_walks_only():
+    from bipeds.train.comparison import economy_cells
+
+    walk = {"episodes": [{"speed_error": 0.02, "energy": 80.0, "distance": 4.0},
+                         {"speed_error": 0.04, "energy": 120.0, "distance": 4.0}]}
+    assert economy_cells(walk) == "0.03 ± 0.01 | 25.0 ± 5.0"
+    assert economy_cells({"episodes": [{"speed_error": None, "energy": 3.0, "distance": 0.0}]}) == "- | -"
