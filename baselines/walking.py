@@ -160,6 +160,7 @@ class WalkingReference:
                           for side, pads in self._pads.items()}
         self._legs = {side: self._leg(side) for side in params.legs}
         self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
+        self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
         self._time = 0.0
         self._phase = Phase()
 
@@ -228,8 +229,7 @@ class WalkingReference:
         passive = [self.torque_joint_names.index(f"{side}_ankle") for side in (phase.stance,)
                    if f"{side}_ankle" in self.torque_joint_names]
         forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
-        limits = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
-        action = np.clip(forces[: len(self.torque_joint_names)], -limits, limits) / self._limits
+        action = np.clip(forces[: len(self.torque_joint_names)], -self._torque_caps, self._torque_caps) / self._limits
         return np.concatenate([action, strokes])
 
     def _leg_angle(self, frames, side: str) -> tuple[float, float]:
