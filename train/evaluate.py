@@ -17,6 +17,7 @@ import numpy as np
 from tqdm import tqdm
 
 import bipeds.envs  # noqa: F401  (registers the ids)
+from bipeds.urdf.parameters import GRAVITY
 
 
 GAIT_KEYS = ("step_count", "step_length", "step_frequency", "stance_fraction", "double_support_fraction")
@@ -100,7 +101,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
                 trajectory.frames.append(env.render())
     duration = length * base.dt
     distance = float(info["com"][0]) - x0
-    weight = base.body.total_mass * 9.81
+    weight = base.body.total_mass * GRAVITY
     metrics = EpisodeMetrics(
         seed=int(seed), is_success=bool(info["is_success"]) and not terminated, fell=bool(terminated),
         termination_reason=info.get("termination_reason"), length=length, duration=duration,

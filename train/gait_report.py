@@ -21,6 +21,7 @@ from bipeds.baselines import reference_policy  # noqa: E402
 from bipeds.envs.kinematics import PlanarKinematics  # noqa: E402
 from bipeds.envs.registry import env_id  # noqa: E402
 from bipeds.train.evaluate import run_episode  # noqa: E402
+from bipeds.urdf.parameters import GRAVITY  # noqa: E402
 
 WALKERS = ("b2d-3link", "b2d-5link", "b2d-7link")
 STEADY_FROM = 4.0  # s: cycles before this are the start from standing
@@ -51,7 +52,7 @@ def measure(body: str, seed: int = 0):
         base = env.unwrapped
         metrics, trajectory = run_episode(env, reference_policy(env), seed, record=True)
         facts = {"params": base.params, "joint_names": base.body.joint_names, "pad_names": base.body.pad_names,
-                 "weight": base.body.total_mass * 9.81}
+                 "weight": base.body.total_mass * GRAVITY}
     finally:
         env.close()
     return metrics, trajectory, facts

@@ -78,7 +78,8 @@ def walk_cells(result: dict) -> str:
     distance = [e["distance"] for e in episodes]
     if not errors:
         return "- | -"
-    return f"{np.mean(distance):.2f} ± {np.std(distance):.2f} | {np.mean(errors):.2f} ± {np.std(errors):.2f}"
+    return (f"{mean_std(float(np.mean(distance)), float(np.std(distance)))} | "
+            f"{mean_std(float(np.mean(errors)), float(np.std(errors)))}")
 
 
 def design_gains(params):
