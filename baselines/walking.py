@@ -12,7 +12,8 @@ swing foot carries the body alone.
 Goals chosen by the state machine (the regulator method of 5.7.3):
 
 * body (eq 5.21): the body link at its lean, a linear function of the
-  ground slope (6.3.4), the slope estimated from the last two touchdowns;
+  ground slope (6.3.4), the slope estimated from the last two footholds (each
+  stance foot where it stands, loaded and settled, as double support ends);
 * swing leg (eq 5.23): its foot onto the neutral point (5.7.2, after Raibert)
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
   the speed error and its integral to reach the commanded speed; the path
@@ -21,6 +22,10 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   it, and lifted by ``clearance`` (more on stairs: the surface information of
   5.7.4);
 * knees: the stance knee slightly flexed, the swing knee as its path needs;
+  downhill the stance leg (knee or extension) yields as the CG travels, by
+  the gradient times the distance since touchdown, so the CG follows the slope
+  and the leg, not the forward speed, takes up the descent (no yield on
+  stairs, whose drops come at edges the slope estimate cannot foresee);
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -70,6 +75,8 @@ KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
 TORQUE_CAP = 2.0  # body weights x leg lengths of torque the walker uses at most per joint (~80 N m on the
 #                   5- and 7-link, 30 N m on the 3-link's 0.5 m legs): an inconsistent contact guess cannot fling a leg
+MIN_YIELD_SLOPE = 0.035  # rad (2 deg), below which a slope estimate is foothold noise: no yield on level ground
+MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downhill
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
 
@@ -105,6 +112,16 @@ class Leg:
         knee = -math.acos(float(np.clip((r * r - a * a - b * b) / (2 * a * b), -1.0, 1.0)))  # folds backward
         return direction - math.atan2(b * math.sin(knee), a + b * math.cos(knee)), knee
 
+    def length(self, knee: float) -> float:
+        """Hip-to-end distance at a knee angle."""
+        a, b = self.upper_length, self.lower_length
+        return math.sqrt(a * a + b * b + 2 * a * b * math.cos(knee))
+
+    def knee_for(self, length: float) -> float:
+        """The (backward-folding) knee angle giving a hip-to-end distance."""
+        a, b = self.upper_length, self.lower_length
+        return -math.acos(float(np.clip((length * length - a * a - b * b) / (2 * a * b), -1.0, 1.0)))
+
 
 def swing_path(s: float, start, end, clearance: float) -> np.ndarray:
     """The swing foot's point at phase ``s``: a cubic from ``start`` to ``end`` in x, lifted by
@@ -122,12 +139,13 @@ class Phase:
     stance: str = "left"
     double: bool = True
     time: float = 0.0
-    touchdowns: list = field(default_factory=list)  # (x, z) of recent touchdown feet
+    footholds: list = field(default_factory=list)  # (x, z) of the last two stance feet as double support ended
     lifted: bool = False  # the swing foot has left the ground in this single support
     swing_time: float = 0.0  # s since the swing foot lifted
     stance_angle: float = 0.0  # rad, the stance leg's hip-to-foot angle (forward of vertical) at liftoff
     speed_error_integral: float = 0.0  # m, the integral of (CG speed - command)
     liftoff_point: tuple = (0.0, 0.0)  # (x, z) of the swing leg's end point when its foot lifted
+    touchdown_x: float | None = None  # m, the CG's x when the stance foot touched down
 
     @property
     def swing(self) -> str:
@@ -143,6 +161,8 @@ class WalkingReference:
         self.target_speed = target_speed  # callable time -> m/s (the task's command)
         # surface information (5.7.4): a flight of stairs' rise adds to the swing foot's lift
         self.clearance = CLEARANCE + step_rise
+        # on stairs the descent comes at edges the slope estimate cannot foresee: no downhill yield there
+        self.yields = step_rise == 0.0
         self.layout = ObservationLayout(observation_names)
         self.joint_names, self.n = self.layout.joints, self.layout.n
         self.kin = PlanarKinematics(params, self.joint_names)
@@ -208,14 +228,15 @@ class WalkingReference:
         on_ground = {side: bool(contact[rows].any()) for side, rows in self._pad_rows.items()}
         if phase.double and phase.time >= DOUBLE_SUPPORT_TIME:
             phase.double, phase.time, phase.lifted = False, 0.0, False
+            phase.footholds = (phase.footholds + [self._foot(frames, phase.stance)])[-2:]  # settled, loaded
         elif not phase.double and not phase.lifted and not on_ground[phase.swing]:
             phase.lifted, phase.swing_time = True, 0.0
             phase.liftoff_point = self._end_point(frames, phase.swing)
             phase.stance_angle = self._leg_angle(frames, phase.stance)[0]
         elif (not phase.double and phase.lifted and on_ground[phase.swing]
               and (phase.swing_time >= MIN_SWING_TIME or not on_ground[phase.stance])):  # early, if it bears alone
-            phase.touchdowns = (phase.touchdowns + [self._foot(frames, phase.swing)])[-2:]
             phase.stance, phase.double, phase.time = phase.swing, True, 0.0
+            phase.touchdown_x = float(self.kin.center_of_mass(q, qd)[0][0])
         # while the rear foot touches it is a support whose load ramps to zero (unloading, Fig 5.7)
         rear_down = on_ground[phase.swing] and not phase.lifted
         goals, strokes = self._goals(q, qd, frames, phase, rear_down, on_ground[phase.swing])
@@ -250,10 +271,10 @@ class WalkingReference:
         return tuple(np.mean(points, axis=0))
 
     def slope_estimate(self) -> float:
-        """Ground slope (rad) between the last two touchdowns, whichever lies ahead."""
-        if len(self._phase.touchdowns) < 2:
+        """Ground slope (rad) between the last two footholds, whichever lies ahead."""
+        if len(self._phase.footholds) < 2:
             return 0.0
-        (x0, z0), (x1, z1) = self._phase.touchdowns
+        (x0, z0), (x1, z1) = self._phase.footholds
         return math.atan((z1 - z0) / (x1 - x0)) if abs(x1 - x0) > 0.05 else 0.0
 
     def _goals(self, q, qd, frames, phase: Phase, rear_down: bool, swing_down: bool):
@@ -275,6 +296,7 @@ class WalkingReference:
 
         goals = [self._servo("body", "torso", frames, (math.pi / 2 - LEAN_PER_SLOPE * slope, 0.0, 0.0))]
         swinging = not (phase.double or rear_down)
+        sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope)
         strokes = {seg.joint: 0.0 for seg in self._extensions}
         if swinging:
             # the swing phase s runs 0 -> 1 as the stance leg turns from its liftoff angle to the mirror
@@ -295,9 +317,17 @@ class WalkingReference:
             else:  # an extension touching down does not push on: its servo would launch the body
                 column = self.joint_names.index(leg.extension)
                 strokes[leg.extension] = min(now[1], q[column]) if swing_down else now[1]
-        stance_knee = self._legs[stance].knee
-        if stance_knee is not None:  # slightly flexed
-            goals.append(self._joint_servo("knee", self.joint_names.index(stance_knee), q, qd, (STANCE_KNEE, 0.0, 0.0)))
+        stance_leg = self._legs[stance]
+        if stance_leg.extension is not None:
+            strokes[stance_leg.extension] = max(sink, EXTENSION_RANGE[0])
+        if stance_leg.knee is not None:  # slightly flexed
+            length = stance_leg.length(STANCE_KNEE) + sink
+            if length < stance_leg.length(-MAX_YIELD_KNEE):
+                length, sink_rate = stance_leg.length(-MAX_YIELD_KNEE), 0.0
+            knee = stance_leg.knee_for(length)
+            knee_rate = (stance_leg.knee_for(length + 1e-4) - knee) / 1e-4 * sink_rate
+            goals.append(self._joint_servo("knee", self.joint_names.index(stance_leg.knee), q, qd,
+                                           (knee, knee_rate, 0.0)))
         rear = self._legs[swing]
         if rear_down and not phase.double:  # lifting the unloaded rear foot: knee folded, extension retracted
             if rear.knee is not None:
@@ -313,6 +343,15 @@ class WalkingReference:
             strokes[joint] = float(np.clip(stroke, q[column] - step, q[column] + step))
             goals.append(self._joint_servo("extension", column, q, qd, (strokes[joint], 0.0, 0.0)))
         return goals, np.array([stroke / EXTENSION_RANGE[1] for stroke in strokes.values()])
+
+    def _downhill_sink(self, phase: Phase, cg_x: float, speed: float, slope: float) -> tuple[float, float]:
+        """How far (m, and at what rate) the stance leg yields below its nominal length: downhill, the
+        CG's travel since touchdown times the slope's gradient (module docstring)."""
+        travelled = cg_x - phase.touchdown_x if phase.touchdown_x is not None else 0.0
+        if not self.yields or slope > -MIN_YIELD_SLOPE or travelled <= 0.0:
+            return 0.0, 0.0
+        gradient = math.tan(slope)
+        return gradient * travelled, gradient * speed
 
     def _servo(self, kind: str, link: str, frames, reference):
         """Goal for ``link``'s absolute angle tracking ``reference`` = (angle, rate, acceleration)."""
