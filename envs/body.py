@@ -18,6 +18,7 @@ from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import BodyParameters
 
 CONTACT_DISTANCE = 1e-3  # m: a pad this close to the ground counts as touching
+CLEAR_HEIGHT = 1000.0  # m above the terrain: no contact pair survives there
 
 
 @dataclass(frozen=True)
@@ -111,6 +112,18 @@ class Body:
     def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
         for joint, position, velocity in zip(self.movable, q, qd):
             self.client.resetJointState(self.id, joint, float(position), float(velocity))
+
+    def drop_contacts(self) -> None:
+        """Lift the body clear of the terrain so that collision detection discards its contact pairs.
+
+        PyBullet's restoreState leaves the contact manifolds alone, and their cached impulses
+        warm-start the solver: contacts kept from the last episode would make the next one differ
+        from a fresh environment's (seen on B2D7Link-Stairs at the third step).
+        """
+        q = np.zeros(len(self.movable))
+        q[self.joint_names.index("root_z")] = CLEAR_HEIGHT
+        self.set_state(q, np.zeros_like(q))
+        self.client.performCollisionDetection()
 
     def pad_clearance(self, ground_height) -> float:
         """Height of the lowest pad surface above the ground, as the body stands now."""

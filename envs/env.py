@@ -161,6 +161,7 @@ class BipedEnv(gym.Env):
     # -- gymnasium API ----------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
+        self.body.drop_contacts()  # a previous episode's contacts must not warm-start this one
         self._client.restoreState(self._saved)
         self.terrain.reset(self.np_random)
         q, qd = self.task.initial_state(self.body, self.terrain, self.np_random)

@@ -74,6 +74,31 @@ def test_same_seed_same_trajectory(env_id):
         second.close()
 
 
+def reference_rollout(env, seed, steps):
+    policy = reference_policy(env)
+    obs, _ = env.reset(seed=seed)
+    trace = [np.append(obs, 0.0)]
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = env.step(policy.predict(obs)[0])
+        trace.append(np.append(obs, reward))
+        if terminated or truncated:
+            break
+    return np.array(trace)
+
+
+@pytest.mark.parametrize("env_id", ["bipeds/B2D7Link-Stairs-v0", "bipeds/B2D5Link-Walk-v0"])
+def test_an_episode_ending_on_the_ground_does_not_leak(env_id):
+    """Contacts held at the end of an episode (PyBullet keeps them through restoreState) must not
+    warm-start the next: a reused env replays a fresh one's trajectory exactly."""
+    fresh, reused = gym.make(env_id), gym.make(env_id)
+    try:
+        reference_rollout(reused, seed=5, steps=240)  # ends standing on the ground
+        np.testing.assert_array_equal(reference_rollout(fresh, 6, 120), reference_rollout(reused, 6, 120))
+    finally:
+        fresh.close()
+        reused.close()
+
+
 @pytest.mark.parametrize("env_id", ["bipeds/M2D2Link-Drop-v0", "bipeds/M2D4Link-Balance-v0"])
 def test_reward_terms_sum_to_the_reward_and_lie_in_unit_interval(env_id):
     env = gym.make(env_id)
