@@ -30,6 +30,9 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
   into the air);
+* in the air (no pad touching, a hop on a stair) the joints are brought to
+  rest where they are until a foot lands: with nothing to walk on, the
+  walking goals would only spin the legs;
 * the stance leg is not servoed: it is swept by the body falling over it
   (5.7), so v = L_step f_step (5.20) follows from the placement.
 
@@ -226,6 +229,8 @@ class WalkingReference:
         phase.time += self.dt
         phase.swing_time += self.dt
         on_ground = {side: bool(contact[rows].any()) for side, rows in self._pad_rows.items()}
+        if not any(on_ground.values()):
+            return self._hold(q, qd)
         if phase.double and phase.time >= DOUBLE_SUPPORT_TIME:
             phase.double, phase.time, phase.lifted = False, 0.0, False
             phase.footholds = (phase.footholds + [self._foot(frames, phase.stance)])[-2:]  # settled, loaded
@@ -251,6 +256,16 @@ class WalkingReference:
                    if f"{side}_ankle" in self.torque_joint_names]
         forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
         action = np.clip(forces[: len(self.torque_joint_names)], -self._torque_caps, self._torque_caps) / self._limits
+        return np.concatenate([action, strokes])
+
+    def _hold(self, q, qd) -> np.ndarray:
+        """In the air: the joints brought to rest where they are (no support to walk on)."""
+        goals = [self._joint_servo("swing", self.joint_names.index(joint), q, qd,
+                                   (q[self.joint_names.index(joint)], 0.0, 0.0))
+                 for joint in self.torque_joint_names]
+        forces = self.solver.solve(q, qd, Demand(goals))
+        action = np.clip(forces[: len(self.torque_joint_names)], -self._torque_caps, self._torque_caps) / self._limits
+        strokes = [q[self.joint_names.index(seg.joint)] / EXTENSION_RANGE[1] for seg in self._extensions]
         return np.concatenate([action, strokes])
 
     def _leg_angle(self, frames, side: str) -> tuple[float, float]:

@@ -150,6 +150,27 @@ def test_reference_walks_downhill_at_the_commanded_speed(body):
     assert metrics.is_success and abs(metrics.speed_error) < 0.1
 
 
+def test_walker_brings_its_joints_to_rest_in_the_air():
+    """Thrown clear of the ground with its joints turning, the walker stops them (no walking goals in the air)."""
+    env = bipeds.make("b2d-5link", "walk")
+    try:
+        obs, _ = env.reset(seed=0)
+        walker = reference_policy(env)
+        body = env.unwrapped.body
+        n = len(body.joint_names)
+        q, qd = obs[:n].astype(float), np.zeros(n)
+        q[1] += 1.0
+        qd[3:] = [1.0, -1.0, 0.5, -0.5]
+        body.set_state(q, qd)
+        obs = env.step(np.zeros(env.action_space.shape, np.float32))[0]
+        for _ in range(20):
+            obs = env.step(walker.predict(obs)[0])[0]
+        assert not obs[2 * n:].any()  # still in the air
+        assert np.abs(obs[n + 3:2 * n]).max() < 0.1
+    finally:
+        env.close()
+
+
 def test_reference_follows_a_speed_change():
     metrics, trajectory = run_reference("b2d-5link", "walk", target_speed=0.5, speed_change=(5.0, 0.8))
     assert metrics.is_success
