@@ -77,8 +77,7 @@ class ComputedTorque:
     supports, ``C qdd = y_dd*``, the fixed forces and passive actuators, all
     in damped least squares; a support asked for more traction than
     ``FRICTION`` times its normal force is capped there and the rest solved
-    again, and one asked to pull on the ground is dropped.  ``actuated``: the
-    joints of ``u``, in order.
+    again.  ``actuated``: the joints of ``u``, in order.
     """
 
     def __init__(self, params: BodyParameters, joint_names, actuated):
@@ -100,19 +99,6 @@ class ComputedTorque:
                          for e in np.eye(self.n)]).T
 
     def solve(self, q: np.ndarray, qd: np.ndarray, demand: Demand) -> np.ndarray:
-        """Actuator forces for ``demand``; a support the first solve has pulling on the ground
-        (negative normal force) is let go and the rest solved again: the ground can only push."""
-        u, normals = self._solve(q, qd, demand)
-        pushing = [k for k, f in enumerate(normals) if f >= 0.0 or k in demand.normal_forces]
-        if pushing and len(pushing) < len(demand.supports):
-            renumbered = {old: new for new, old in enumerate(pushing)}
-            u, _ = self._solve(q, qd, Demand(demand.outputs, [demand.supports[k] for k in pushing],
-                                             {renumbered[k]: f for k, f in demand.normal_forces.items()},
-                                             demand.passive))
-        return u
-
-    def _solve(self, q: np.ndarray, qd: np.ndarray, demand: Demand) -> tuple[np.ndarray, np.ndarray]:
-        """(actuator forces, each support's normal force) in one least-squares solve."""
         n, m = self.n, self.S.shape[1]
         frames, ahead = self.kin.frames(q, qd), self.kin.frames(q + STEP * qd, qd)
         jacobians, drifts = [], []
@@ -155,4 +141,4 @@ class ComputedTorque:
         if capped:
             solution = np.linalg.lstsq(np.vstack([A] + capped), np.concatenate([b, np.zeros(len(capped))]),
                                        rcond=None)[0]
-        return solution[n:n + m], solution[n + m + 1::2]
+        return solution[n:n + m]

@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-import bipeds
 from bipeds.baselines.dynamics import BodyDynamics, ComputedTorque, Demand
 from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import GRAVITY, body_parameters
@@ -62,26 +61,6 @@ def test_computed_torque_meets_the_demand():
     qdd = np.linalg.solve(K, np.concatenate([solver.S @ u - h, -drift]))[:len(names)]
     for row, value in outputs:
         assert row @ qdd == pytest.approx(value, abs=0.05)
-
-
-def test_a_support_that_would_pull_on_the_ground_is_let_go():
-    """Standing on both feet, a hard forward pitch of the body asks the right foot to pull (a
-    negative normal force): the solve drops that support and balances on the left foot alone."""
-    env = bipeds.make("b2d-5link", "walk")
-    obs, _ = env.reset(seed=0)  # standing, the feet a few mm apart
-    env.close()
-    params = env.unwrapped.params
-    names = BodyDynamics(params).joint_names
-    solver = ComputedTorque(params, names, ["left_hip", "left_knee", "right_hip", "right_knee"])
-    q = obs[:len(names)].astype(float)
-    pads = list(params.pads)
-    torso = np.eye(len(names))[names.index("root_pitch")]
-    demand = Demand([(torso, -400.0)], pads)
-    _, normals = solver._solve(q, np.zeros_like(q), demand)
-    pulling = [pad.name for pad, f in zip(pads, normals) if f < 0]
-    assert pulling == ["right_foot_pad"]
-    left_only = solver._solve(q, np.zeros_like(q), Demand(demand.outputs, pads[:1]))[0]
-    np.testing.assert_allclose(solver.solve(q, np.zeros_like(q), demand), left_only)
 
 
 def test_models_release_their_clients():

@@ -49,7 +49,7 @@ SWEEPS = {
 # the walking reference: commanded speed and slope (bipeds)
 WALK_SWEEPS = {
     "target_speed m/s (walk, 2 m)": ("walk", "target_speed", (0.3, 0.5, 0.8, 1.0, 1.2), {"distance": 2.0}),
-    "slope_deg (walk on the incline)": ("incline", "slope_deg", (-5.0, -2.0, 2.0, 5.0, 8.0), {}),
+    "slope_deg (walk on the incline)": ("incline", "slope_deg", (-10.0, -5.0, -2.0, 2.0, 5.0, 8.0), {}),
 }
 
 
