@@ -24,8 +24,12 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
 * knees: the stance knee slightly flexed, the swing knee as its path needs;
   downhill the stance leg (knee or extension) yields as the CG travels, by
   the gradient times the distance since touchdown, so the CG follows the slope
-  and the leg, not the forward speed, takes up the descent (no yield on
-  stairs, whose drops come at edges the slope estimate cannot foresee);
+  and the leg, not the forward speed, takes up the descent; down a flight of
+  stairs, whose drops come at edges the slope estimate cannot foresee, a
+  stance knee yields at ``STAIRS_YIELD`` of the flight's mean gradient (the
+  surface information of 5.7.4; measured over 10 seeds, b2d-5link descends
+  10 -> 100 %, b2d-7link 100 -> 90 %; at the full gradient 80 % and 50 %; an
+  extension yielding there took b2d-3link from 50 to 20 %, so it does not);
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -58,6 +62,7 @@ import numpy as np
 from bipeds.baselines.biped_balance import ObservationLayout
 from bipeds.baselines.dynamics import ComputedTorque, Demand
 from bipeds.envs.kinematics import PlanarKinematics
+from bipeds.envs.terrain import Stairs
 from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
 
 BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0}  # rad/s, critically damped
@@ -79,6 +84,7 @@ STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear 
 TORQUE_CAP = 2.0  # body weights x leg lengths of torque the walker uses at most per joint (~80 N m on the
 #                   5- and 7-link, 30 N m on the 3-link's 0.5 m legs): an inconsistent contact guess cannot fling a leg
 MIN_YIELD_SLOPE = 0.035  # rad (2 deg), below which a slope estimate is foothold noise: no yield on level ground
+STAIRS_YIELD = 0.4  # of a descending flight's mean gradient (rise / run) the stance knee yields at
 MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downhill
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
@@ -159,13 +165,13 @@ class WalkingReference:
     """``predict(obs) -> (action, state)``: the walking state machine (module docstring)."""
 
     def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
-                 target_speed, step_rise: float = 0.0):
+                 target_speed, stairs: Stairs | None = None):
         self.params, self.dt = params, dt
         self.target_speed = target_speed  # callable time -> m/s (the task's command)
-        # surface information (5.7.4): a flight of stairs' rise adds to the swing foot's lift
-        self.clearance = CLEARANCE + step_rise
-        # on stairs the descent comes at edges the slope estimate cannot foresee: no downhill yield there
-        self.yields = step_rise == 0.0
+        # surface information (5.7.4): a flight of stairs' rise adds to the swing foot's lift, and going
+        # down it the stance knee yields at a fixed gradient (its drops come at edges no estimate foresees)
+        self.stairs = stairs
+        self.clearance = CLEARANCE + (stairs.rise if stairs is not None else 0.0)
         self.layout = ObservationLayout(observation_names)
         self.joint_names, self.n = self.layout.joints, self.layout.n
         self.kin = PlanarKinematics(params, self.joint_names)
@@ -205,9 +211,8 @@ class WalkingReference:
     @classmethod
     def for_env(cls, env) -> "WalkingReference":
         base = env.unwrapped
-        stairs = base.terrain.stairs
         return cls(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt,
-                   base.task.command, stairs.rise if stairs is not None else 0.0)
+                   base.task.command, base.terrain.stairs)
 
     def reset(self) -> None:
         self._time = 0.0
@@ -311,7 +316,8 @@ class WalkingReference:
 
         goals = [self._servo("body", "torso", frames, (math.pi / 2 - LEAN_PER_SLOPE * slope, 0.0, 0.0))]
         swinging = not (phase.double or rear_down)
-        sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope)
+        stance_leg = self._legs[stance]
+        sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope, stance_leg.knee is not None)
         strokes = {seg.joint: 0.0 for seg in self._extensions}
         if swinging:
             # the swing phase s runs 0 -> 1 as the stance leg turns from its liftoff angle to the mirror
@@ -332,7 +338,6 @@ class WalkingReference:
             else:  # an extension touching down does not push on: its servo would launch the body
                 column = self.joint_names.index(leg.extension)
                 strokes[leg.extension] = min(now[1], q[column]) if swing_down else now[1]
-        stance_leg = self._legs[stance]
         if stance_leg.extension is not None:
             strokes[stance_leg.extension] = max(sink, EXTENSION_RANGE[0])
         if stance_leg.knee is not None:  # slightly flexed
@@ -359,13 +364,22 @@ class WalkingReference:
             goals.append(self._joint_servo("extension", column, q, qd, (strokes[joint], 0.0, 0.0)))
         return goals, np.array([stroke / EXTENSION_RANGE[1] for stroke in strokes.values()])
 
-    def _downhill_sink(self, phase: Phase, cg_x: float, speed: float, slope: float) -> tuple[float, float]:
+    def _downhill_sink(self, phase: Phase, cg_x: float, speed: float, slope: float,
+                       knee: bool) -> tuple[float, float]:
         """How far (m, and at what rate) the stance leg yields below its nominal length: downhill, the
-        CG's travel since touchdown times the slope's gradient (module docstring)."""
+        CG's travel since touchdown times the slope's gradient; down stairs, a knee only, at
+        ``STAIRS_YIELD`` of the flight's mean gradient (module docstring)."""
         travelled = cg_x - phase.touchdown_x if phase.touchdown_x is not None else 0.0
-        if not self.yields or slope > -MIN_YIELD_SLOPE or travelled <= 0.0:
+        if travelled <= 0.0:
             return 0.0, 0.0
-        gradient = math.tan(slope)
+        if self.stairs is not None:
+            if self.stairs.direction != "down" or not knee:
+                return 0.0, 0.0
+            gradient = -STAIRS_YIELD * self.stairs.rise / self.stairs.run
+        elif slope > -MIN_YIELD_SLOPE:
+            return 0.0, 0.0
+        else:
+            gradient = math.tan(slope)
         return gradient * travelled, gradient * speed
 
     def _servo(self, kind: str, link: str, frames, reference):

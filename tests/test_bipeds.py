@@ -9,6 +9,7 @@ import bipeds
 from bipeds.baselines import reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains, virtual_leg
 from bipeds.baselines.lqr import balance_gains
+from bipeds.baselines.walking import STAIRS_YIELD
 from bipeds.envs.gait import GaitTracker
 from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.envs.tasks import free_leg_pose
@@ -125,22 +126,28 @@ def test_walker_reads_the_slope_from_its_last_two_footholds():
 
 
 def test_walker_stance_leg_yields_downhill_only():
-    """The stance leg sinks by the gradient times the CG's travel since touchdown: downhill, off stairs."""
-    env = bipeds.make("b2d-5link", "incline", slope_deg=-5.0)
-    walker = reference_policy(env)
-    stairs = bipeds.make("b2d-5link", "stairs")
-    stairs_walker = reference_policy(stairs)
+    """Downhill the stance leg sinks by the gradient times the CG's travel since touchdown; down
+    stairs a knee sinks at STAIRS_YIELD of the flight's mean gradient; never uphill or up stairs."""
+    envs = {name: bipeds.make("b2d-5link", task, **kw) for name, task, kw in (
+        ("slope", "incline", {"slope_deg": -5.0}), ("down", "stairs", {"direction": "down"}),
+        ("up", "stairs", {"direction": "up"}))}
     try:
-        for w in (walker, stairs_walker):
-            w._phase.footholds, w._phase.touchdown_x = [(0.0, 0.0), (0.4, -0.04)], 1.0
-        sink, rate = walker._downhill_sink(walker._phase, 1.2, 0.5, walker.slope_estimate())
-        assert sink == pytest.approx(-0.1 * 0.2) and rate == pytest.approx(-0.1 * 0.5)
-        assert walker._downhill_sink(walker._phase, 1.2, 0.5, math.atan(0.1)) == (0.0, 0.0)  # uphill
-        assert walker._downhill_sink(walker._phase, 0.9, 0.5, -0.1) == (0.0, 0.0)  # not yet past touchdown
-        assert stairs_walker._downhill_sink(stairs_walker._phase, 1.2, 0.5, -0.1) == (0.0, 0.0)
+        walkers = {name: reference_policy(env) for name, env in envs.items()}
+        for w in walkers.values():
+            w._phase.touchdown_x = 1.0
+        slope = walkers["slope"]
+        assert slope._downhill_sink(slope._phase, 1.2, 0.5, -math.atan(0.1), True) == pytest.approx((-0.02, -0.05))
+        assert slope._downhill_sink(slope._phase, 1.2, 0.5, math.atan(0.1), True) == (0.0, 0.0)  # uphill
+        assert slope._downhill_sink(slope._phase, 1.2, 0.5, -0.02, True) == (0.0, 0.0)  # foothold noise
+        assert slope._downhill_sink(slope._phase, 0.9, 0.5, -0.1, True) == (0.0, 0.0)  # not yet past touchdown
+        down = walkers["down"]
+        gradient = -STAIRS_YIELD * 0.05 / 0.5  # the default flight: 5 cm rise, 0.5 m run
+        assert down._downhill_sink(down._phase, 1.2, 0.5, 0.0, True) == pytest.approx((0.2 * gradient, 0.5 * gradient))
+        assert down._downhill_sink(down._phase, 1.2, 0.5, 0.0, False) == (0.0, 0.0)  # an extension does not
+        assert walkers["up"]._downhill_sink(walkers["up"]._phase, 1.2, 0.5, -0.1, True) == (0.0, 0.0)
     finally:
-        env.close()
-        stairs.close()
+        for env in envs.values():
+            env.close()
 
 
 @pytest.mark.parametrize("body", BIPEDS)
@@ -186,9 +193,11 @@ def test_reference_walks_uphill(body):
     assert metrics.is_success
 
 
-def test_reference_descends_stairs():
-    metrics, trajectory = run_reference("b2d-7link", "stairs", direction="down")
-    assert metrics.is_success
+@pytest.mark.parametrize("body", ["b2d-5link", "b2d-7link"])
+def test_reference_descends_stairs(body):
+    """At the commanded speed: before its stance knee yielded there, b2d-5link ran down at ~0.69 m/s."""
+    metrics, trajectory = run_reference(body, "stairs", direction="down")
+    assert metrics.is_success and abs(metrics.speed_error) < 0.1
     assert trajectory.com[-1][1] < trajectory.com[0][1] - 5 * 0.05 + 0.1  # a flight (5 x 5 cm) lower
 
 
