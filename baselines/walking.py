@@ -13,7 +13,11 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
 
 * body (eq 5.21): the body link at its lean, a linear function of the
   ground slope (6.3.4), the slope estimated from the last two footholds (each
-  stance foot where it stands, loaded and settled, as double support ends);
+  stance foot where it stands, loaded and settled, as double support ends),
+  on stairs the flight's mean slope (surface information, 5.7.4: footholds
+  there read a level tread or a whole step by turns; measured over 10 seeds,
+  stairs up b2d-3link 10 -> 70 %, b2d-5link 70 -> 90 %, b2d-7link 50 -> 70 %,
+  down 50 -> 100 %, 100 -> 70 %, 90 -> 100 %);
 * swing leg (eq 5.23): its foot onto the neutral point (5.7.2, after Raibert)
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
   the speed error and its integral to reach the commanded speed; the path
@@ -27,9 +31,10 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   and the leg, not the forward speed, takes up the descent; down a flight of
   stairs, whose drops come at edges the slope estimate cannot foresee, a
   stance knee yields at ``STAIRS_YIELD`` of the flight's mean gradient (the
-  surface information of 5.7.4; measured over 10 seeds, b2d-5link descends
-  10 -> 100 %, b2d-7link 100 -> 90 %; at the full gradient 80 % and 50 %; an
-  extension yielding there took b2d-3link from 50 to 20 %, so it does not);
+  surface information of 5.7.4; without it b2d-5link runs down them too fast
+  and succeeds in 0 of 10 seeds, with it 7 of 10; at the full gradient the
+  knees lost b2d-7link half its descents, and an extension yielding there
+  cost b2d-3link 30 points, so it does not);
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -313,8 +318,9 @@ class WalkingReference:
         touchdown = (float(cg[0]) + reach, self._end_point(frames, stance)[1])
         touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical
         slope = self.slope_estimate()
-
-        goals = [self._servo("body", "torso", frames, (math.pi / 2 - LEAN_PER_SLOPE * slope, 0.0, 0.0))]
+        # on stairs the footholds read a level tread or a step by turns: the body leans to the flight's mean slope
+        lean_slope = self.stairs.mean_slope if self.stairs is not None else slope
+        goals = [self._servo("body", "torso", frames, (math.pi / 2 - LEAN_PER_SLOPE * lean_slope, 0.0, 0.0))]
         swinging = not (phase.double or rear_down)
         stance_leg = self._legs[stance]
         sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope, stance_leg.knee is not None)
@@ -375,7 +381,7 @@ class WalkingReference:
         if self.stairs is not None:
             if self.stairs.direction != "down" or not knee:
                 return 0.0, 0.0
-            gradient = -STAIRS_YIELD * self.stairs.rise / self.stairs.run
+            gradient = STAIRS_YIELD * math.tan(self.stairs.mean_slope)
         elif slope > -MIN_YIELD_SLOPE:
             return 0.0, 0.0
         else:

@@ -47,6 +47,11 @@ class Stairs:
         return -1.0 if self.direction == "down" else 1.0
 
     @property
+    def mean_slope(self) -> float:
+        """The flight's mean slope (rad, positive up along +x): rise over run."""
+        return math.atan(self.sign * self.rise / self.run)
+
+    @property
     def end(self) -> float:
         """x where the last tread ends and level ground begins."""
         return self.start + self.steps * self.run

@@ -208,6 +208,15 @@ def test_reference_climbs_stairs():
     assert trajectory.com[-1][1] > 1.25 + 5 * 0.05 - 0.1  # the centre of mass a flight (5 x 5 cm) higher
 
 
+def test_b2d_3link_climbs_stairs_leaning_to_the_flight():
+    """Seed 1, one the 3-link failed while its lean followed the footholds (a level tread or a whole step by
+    turns); it leans to the flight's mean slope now and climbs 7 of 10 seeded flights (the reference report)."""
+    assert Stairs("up", 0.05, 0.5).mean_slope == pytest.approx(math.atan(0.1))
+    assert Stairs("down", 0.05, 0.5).mean_slope == pytest.approx(-math.atan(0.1))
+    metrics, _ = run_reference("b2d-3link", "stairs", seed=1, direction="up")
+    assert metrics.is_success
+
+
 def test_walk_reports_gait_and_speed():
     env = bipeds.make("b2d-5link", "walk", target_speed=0.6, speed_change=(5.0, 0.8))
     try:
