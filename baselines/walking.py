@@ -123,7 +123,7 @@ class Leg:
             return direction, stroke
         a, b = self.upper_length, self.lower_length
         r = float(np.clip(math.hypot(dx, dz), abs(a - b) + 1e-3, (a + b) * 0.999))
-        knee = -math.acos(float(np.clip((r * r - a * a - b * b) / (2 * a * b), -1.0, 1.0)))  # folds backward
+        knee = self.knee_for(r)
         return direction - math.atan2(b * math.sin(knee), a + b * math.cos(knee)), knee
 
     def length(self, knee: float) -> float:
@@ -265,18 +265,19 @@ class WalkingReference:
         passive = [self.torque_joint_names.index(f"{side}_ankle") for side in (phase.stance,)
                    if f"{side}_ankle" in self.torque_joint_names]
         forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
-        action = np.clip(forces[: len(self.torque_joint_names)], -self._torque_caps, self._torque_caps) / self._limits
-        return np.concatenate([action, strokes])
+        return np.concatenate([self._torque_action(forces), strokes])
 
     def _hold(self, q, qd) -> np.ndarray:
         """In the air: the joints brought to rest where they are (no support to walk on)."""
-        goals = [self._joint_servo("swing", self.joint_names.index(joint), q, qd,
-                                   (q[self.joint_names.index(joint)], 0.0, 0.0))
-                 for joint in self.torque_joint_names]
-        forces = self.solver.solve(q, qd, Demand(goals))
-        action = np.clip(forces[: len(self.torque_joint_names)], -self._torque_caps, self._torque_caps) / self._limits
+        columns = [self.joint_names.index(joint) for joint in self.torque_joint_names]
+        goals = [self._joint_servo("swing", k, q, qd, (q[k], 0.0, 0.0)) for k in columns]
         strokes = [q[self.joint_names.index(seg.joint)] / EXTENSION_RANGE[1] for seg in self._extensions]
-        return np.concatenate([action, strokes])
+        return np.concatenate([self._torque_action(self.solver.solve(q, qd, Demand(goals))), strokes])
+
+    def _torque_action(self, forces: np.ndarray) -> np.ndarray:
+        """The solved joint torques within the walker's caps, as actions in [-1, 1]."""
+        torques = forces[: len(self.torque_joint_names)]
+        return np.clip(torques, -self._torque_caps, self._torque_caps) / self._limits
 
     def _leg_angle(self, frames, side: str) -> tuple[float, float]:
         """Angle (forward of the downward vertical) and rate of ``side``'s hip-to-foot line."""
