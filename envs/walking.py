@@ -14,11 +14,14 @@ balancing state and transitions to a steady-state gait cycle"); scenario
 
 Success (the one definition for walk-type tasks): the centre of mass has
 covered ``distance`` m (for stairs: past the last tread by ``STAIRS_MARGIN``)
-without a fall, at a mean speed, measured after the first
-``STARTUP_TIME`` s, within ``SPEED_TOLERANCE`` (a fraction) of the mean
-commanded speed over the same time.  ``info`` carries the gait figures of
-:class:`~bipeds.envs.gait.GaitTracker` and ``distance``, ``speed`` (that mean),
-``target_speed`` (now) and ``speed_error`` (mean minus commanded).
+without a fall, at a mean speed, measured from the first ``STARTUP_TIME`` s
+to the moment the distance is covered, within ``SPEED_TOLERANCE`` (a
+fraction) of the mean commanded speed over the same time.  It is judged once,
+on arrival: walking on afterwards (the episode runs to its time limit) cannot
+average a too fast or too slow stretch away.  ``info`` carries the gait
+figures of :class:`~bipeds.envs.gait.GaitTracker` and ``distance``, ``speed``
+(that mean: until arrival the mean so far, from arrival on the judged one),
+``target_speed`` (now) and ``speed_error`` (the mean minus commanded).
 """
 
 from __future__ import annotations
@@ -93,7 +96,7 @@ class Walk(Task):
         self._x0 = float(reading.com[0])
         self._x_startup = None
         self._commanded = 0.0  # integral of the command since STARTUP_TIME
-        self._reached = False
+        self._reached = None  # until the distance is covered; then whether it was at the commanded speed
 
     def reward_terms(self, state, reading, action):
         effort = math.sqrt(float(action @ action) / len(action))
@@ -118,14 +121,18 @@ class Walk(Task):
         speed = (x - self._x_startup) / elapsed if elapsed > 0 else 0.0
         commanded = self._commanded / elapsed if elapsed > 0 else self.command(time)
         covered = x - self._x0
-        if (not self._reached and covered >= self.goal_distance() and elapsed > 0
-                and abs(speed - commanded) <= SPEED_TOLERANCE * commanded):
-            self._reached = True
+        if self._reached is None and covered >= self.goal_distance() and elapsed > 0:  # judged once, on arrival
+            self._reached = abs(speed - commanded) <= SPEED_TOLERANCE * commanded
+            self._arrival = (speed, speed - commanded)
+        if self._reached is not None:  # from arrival on, the figures success was judged by
+            speed, error = self._arrival
+        else:
+            error = speed - commanded
         return {"distance": covered, "speed": speed, "target_speed": self.command(time),
-                "speed_error": speed - commanded, **self.gait.metrics()}
+                "speed_error": error, **self.gait.metrics()}
 
     def succeeded(self, balanced_time: float) -> bool:
-        return self._reached
+        return bool(self._reached)
 
 
 class InclineWalk(Walk):

@@ -129,6 +129,34 @@ def test_balancing_reward_pays_only_for_what_success_asks():
     assert reward_terms(spinning, np.zeros(2))["still"] == pytest.approx(0.1)
 
 
+@pytest.mark.parametrize("later_speed, early_speed", [(0.3, 0.9), (0.5, 0.5)])
+def test_walk_success_is_judged_on_arrival(later_speed, early_speed):
+    """Covering the distance too fast is a failure, however slowly the body walks on afterwards
+    (over the whole 12 s the mean would come back within the tolerance)."""
+    from types import SimpleNamespace
+
+    from bipeds.envs.walking import STARTUP_TIME, Walk
+
+    task = Walk(target_speed=0.5, distance=3.0)
+    params = bipeds.make("b2d-5link", "walk").unwrapped.params
+    task.bind(params)
+    n = len(params.pads)
+
+    def reading(x):
+        return SimpleNamespace(com=np.array([x, 1.0]), pad_contact=np.ones(n, bool), pad_positions=np.zeros((n, 2)))
+
+    task.start(reading(0.0))
+    x, dt = 0.0, 0.01
+    for k in range(1, 1201):
+        time = k * dt
+        if time > STARTUP_TIME:
+            x += (early_speed if x < 3.0 else later_speed) * dt
+        info = task.measure(reading(x), None, time)
+    assert abs(x / (12.0 - STARTUP_TIME) - 0.5) < 0.125  # the whole-run mean alone would pass
+    assert task.succeeded(0.0) == (early_speed == 0.5)
+    assert info["speed"] == pytest.approx(early_speed, abs=0.02)
+
+
 def test_info_carries_the_physical_state():
     env = bipeds.make("m2d-4link", "balance", scenario="still")
     policy = reference_policy(env)
