@@ -20,7 +20,8 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   down 50 -> 100 %, 100 -> 70 %, 90 -> 100 %);
 * swing leg (eq 5.23): its foot onto the neutral point (5.7.2, after Raibert)
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
-  the speed error and its integral to reach the commanded speed; the path
+  the speed error (``K_SPEED``; when too fast ``BRAKE_GAIN``, per body) and
+  its integral to reach the commanded speed; the path
   (inverse kinematics of thigh and shank, or of leg and extension) is paced
   by the stance leg's rotation, so the foot arrives as the body falls onto
   it, and lifted by ``clearance`` (more on stairs: the surface information of
@@ -30,11 +31,14 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   the gradient times the distance since touchdown, so the CG follows the slope
   and the leg, not the forward speed, takes up the descent; down a flight of
   stairs, whose drops come at edges the slope estimate cannot foresee, a
-  stance knee yields at ``STAIRS_YIELD`` of the flight's mean gradient (the
-  surface information of 5.7.4; without it b2d-5link runs down them too fast
-  and succeeds in 0 of 10 seeds, with it 7 of 10; at the full gradient the
-  knees lost b2d-7link half its descents, and an extension yielding there
-  cost b2d-3link 30 points, so it does not);
+  stance knee lowers the hip onto ``STAIRS_YIELD`` of the flight's ramp (its
+  mean slope, known as surface information, 5.7.4) over the tread the foot
+  stands on, so the CG descends with the ramp whichever tread a step lands
+  on (measured over 10 seeds, judged on arrival, with b2d-5link's harder
+  braking: b2d-5link 0 -> 80 %, held-out seeds 100-109 0 -> 80 %; yielding
+  0.4 of the gradient times the travel since each touchdown, as on a slope,
+  it ran down the flight at 0.9 m/s; b2d-3link's extensions do not yield
+  there: it cost 30 points);
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -83,13 +87,16 @@ NEUTRAL_FRACTION = 0.6  # of the capture point v sqrt(h / g): a foot there lets 
 K_SPEED_INTEGRAL = 0.2  # 1/s, foot placement per m of accumulated speed error (removes the steady offset)
 MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
 K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
+# s, the same when too fast, where a body needs more (the thesis tuned its walking gains per body, Tables
+# 6.15-6.19): b2d-5link, on point feet with no ankle to brake, runs down a flight at 0.7 m/s with 0.1
+BRAKE_GAIN = {"b2d-5link": 0.2}
 MAX_REACH = 0.3  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
 TORQUE_CAP = 2.0  # body weights x leg lengths of torque the walker uses at most per joint (~80 N m on the
 #                   5- and 7-link, 30 N m on the 3-link's 0.5 m legs): an inconsistent contact guess cannot fling a leg
 MIN_YIELD_SLOPE = 0.035  # rad (2 deg), below which a slope estimate is foothold noise: no yield on level ground
-STAIRS_YIELD = 0.4  # of a descending flight's mean gradient (rise / run) the stance knee yields at
+STAIRS_YIELD = 0.75  # of a descending flight's ramp (rise / run) a stance knee's hip follows
 MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downhill
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
@@ -195,6 +202,7 @@ class WalkingReference:
         self._legs = {side: self._leg(side) for side in params.legs}
         self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
         self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
+        self._brake_gain = BRAKE_GAIN.get(params.key, K_SPEED)
         self._time = 0.0
         self._phase = Phase()
 
@@ -312,7 +320,7 @@ class WalkingReference:
         if abs(speed - target) < 0.5 * target:  # integrating only near the command: no wind-up while starting
             phase.speed_error_integral = float(np.clip(phase.speed_error_integral + (speed - target) * self.dt,
                                                        -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
-        reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + K_SPEED * (speed - target)
+        reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + (self._brake_gain if speed > target else K_SPEED) * (speed - target)
                  + K_SPEED_INTEGRAL * phase.speed_error_integral)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
         hip = frames[self._legs[swing].upper][:2]
@@ -324,7 +332,11 @@ class WalkingReference:
         goals = [self._servo("body", "torso", frames, (math.pi / 2 - LEAN_PER_SLOPE * lean_slope, 0.0, 0.0))]
         swinging = not (phase.double or rear_down)
         stance_leg = self._legs[stance]
-        sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope, stance_leg.knee is not None)
+        if self.stairs is not None:
+            sink, sink_rate = self._stairs_sink(float(cg[0]), speed, self._foot(frames, stance)[0],
+                                                stance_leg.knee is not None)
+        else:
+            sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope)
         strokes = {seg.joint: 0.0 for seg in self._extensions}
         if swinging:
             # the swing phase s runs 0 -> 1 as the stance leg turns from its liftoff angle to the mirror
@@ -371,23 +383,30 @@ class WalkingReference:
             goals.append(self._joint_servo("extension", column, q, qd, (strokes[joint], 0.0, 0.0)))
         return goals, np.array([stroke / EXTENSION_RANGE[1] for stroke in strokes.values()])
 
-    def _downhill_sink(self, phase: Phase, cg_x: float, speed: float, slope: float,
-                       knee: bool) -> tuple[float, float]:
-        """How far (m, and at what rate) the stance leg yields below its nominal length: downhill, the
-        CG's travel since touchdown times the slope's gradient; down stairs, a knee only, at
-        ``STAIRS_YIELD`` of the flight's mean gradient (module docstring)."""
+    def _downhill_sink(self, phase: Phase, cg_x: float, speed: float, slope: float) -> tuple[float, float]:
+        """How far (m, and at what rate) the stance leg yields below its nominal length downhill: the
+        CG's travel since touchdown times the slope's gradient (module docstring)."""
         travelled = cg_x - phase.touchdown_x if phase.touchdown_x is not None else 0.0
-        if travelled <= 0.0:
+        if travelled <= 0.0 or slope > -MIN_YIELD_SLOPE:
             return 0.0, 0.0
-        if self.stairs is not None:
-            if self.stairs.direction != "down" or not knee:
-                return 0.0, 0.0
-            gradient = STAIRS_YIELD * math.tan(self.stairs.mean_slope)
-        elif slope > -MIN_YIELD_SLOPE:
-            return 0.0, 0.0
-        else:
-            gradient = math.tan(slope)
+        gradient = math.tan(slope)
         return gradient * travelled, gradient * speed
+
+    def _stairs_sink(self, cg_x: float, speed: float, foot_x: float, knee: bool) -> tuple[float, float]:
+        """Down a flight, how far (m, and at what rate) a stance knee yields below its nominal length: the
+        hip rides the flight's ramp, ``rise`` per ``run`` from a tread before the first edge down to the
+        last one (never above a tread), over the tread the stance foot stands on.  The CG then descends
+        with the mean slope whichever tread each step lands on, and the knees take up the drop."""
+        flight = self.stairs
+        if flight.direction != "down" or not knee:
+            return 0.0, 0.0
+        gradient = flight.rise / flight.run
+        top, bottom = flight.start - flight.run, flight.edges[-1]
+        ramp = -gradient * (min(max(cg_x, top), bottom) - top)
+        sink = STAIRS_YIELD * (ramp - flight.height(foot_x))
+        if sink >= 0.0:
+            return 0.0, 0.0
+        return sink, (-STAIRS_YIELD * gradient * speed if top < cg_x < bottom else 0.0)
 
     def _servo(self, kind: str, link: str, frames, reference):
         """Goal for ``link``'s absolute angle tracking ``reference`` = (angle, rate, acceleration)."""

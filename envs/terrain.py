@@ -52,6 +52,11 @@ class Stairs:
         return math.atan(self.sign * self.rise / self.run)
 
     @property
+    def edges(self) -> tuple[float, ...]:
+        """x of each step's edge, where the ground drops (or rises) by ``rise``."""
+        return tuple(self.start + k * self.run for k in range(self.steps))
+
+    @property
     def end(self) -> float:
         """x where the last tread ends and level ground begins."""
         return self.start + self.steps * self.run

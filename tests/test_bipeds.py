@@ -127,24 +127,27 @@ def test_walker_reads_the_slope_from_its_last_two_footholds():
 
 def test_walker_stance_leg_yields_downhill_only():
     """Downhill the stance leg sinks by the gradient times the CG's travel since touchdown; down
-    stairs a knee sinks at STAIRS_YIELD of the flight's mean gradient; never uphill or up stairs."""
+    stairs a knee's hip rides STAIRS_YIELD of the flight's ramp over the stance tread; never uphill,
+    up stairs, or off the flight."""
     envs = {name: bipeds.make("b2d-5link", task, **kw) for name, task, kw in (
         ("slope", "incline", {"slope_deg": -5.0}), ("down", "stairs", {"direction": "down"}),
         ("up", "stairs", {"direction": "up"}))}
     try:
         walkers = {name: reference_policy(env) for name, env in envs.items()}
-        for w in walkers.values():
-            w._phase.touchdown_x = 1.0
         slope = walkers["slope"]
-        assert slope._downhill_sink(slope._phase, 1.2, 0.5, -math.atan(0.1), True) == pytest.approx((-0.02, -0.05))
-        assert slope._downhill_sink(slope._phase, 1.2, 0.5, math.atan(0.1), True) == (0.0, 0.0)  # uphill
-        assert slope._downhill_sink(slope._phase, 1.2, 0.5, -0.02, True) == (0.0, 0.0)  # foothold noise
-        assert slope._downhill_sink(slope._phase, 0.9, 0.5, -0.1, True) == (0.0, 0.0)  # not yet past touchdown
-        down = walkers["down"]
-        gradient = -STAIRS_YIELD * 0.05 / 0.5  # the default flight: 5 cm rise, 0.5 m run
-        assert down._downhill_sink(down._phase, 1.2, 0.5, 0.0, True) == pytest.approx((0.2 * gradient, 0.5 * gradient))
-        assert down._downhill_sink(down._phase, 1.2, 0.5, 0.0, False) == (0.0, 0.0)  # an extension does not
-        assert walkers["up"]._downhill_sink(walkers["up"]._phase, 1.2, 0.5, -0.1, True) == (0.0, 0.0)
+        slope._phase.touchdown_x = 1.0
+        assert slope._downhill_sink(slope._phase, 1.2, 0.5, -math.atan(0.1)) == pytest.approx((-0.02, -0.05))
+        assert slope._downhill_sink(slope._phase, 1.2, 0.5, math.atan(0.1)) == (0.0, 0.0)  # uphill
+        assert slope._downhill_sink(slope._phase, 1.2, 0.5, -0.02) == (0.0, 0.0)  # foothold noise
+        assert slope._downhill_sink(slope._phase, 0.9, 0.5, -0.1) == (0.0, 0.0)  # not yet past touchdown
+        down = walkers["down"]  # the default flight: 5 cm by 0.5 m treads from x = 0.6, so its ramp starts at 0.1
+        ramp, tread = -0.1 * (1.2 - 0.1), -0.05  # CG at 1.2 m, the stance foot at 1.0 m on the first tread down
+        assert down._stairs_sink(1.2, 0.5, 1.0, True) == pytest.approx(
+            (STAIRS_YIELD * (ramp - tread), -STAIRS_YIELD * 0.1 * 0.5))
+        assert down._stairs_sink(1.2, 0.5, 1.0, False) == (0.0, 0.0)  # an extension does not
+        assert down._stairs_sink(0.0, 0.5, 0.0, True) == (0.0, 0.0)  # before the flight
+        assert down._stairs_sink(3.0, 0.5, 2.9, True) == (0.0, 0.0)  # on the level past it
+        assert walkers["up"]._stairs_sink(1.2, 0.5, 1.0, True) == (0.0, 0.0)
     finally:
         for env in envs.values():
             env.close()
@@ -193,11 +196,10 @@ def test_reference_walks_uphill(body):
     assert metrics.is_success
 
 
-@pytest.mark.parametrize("body", ["b2d-3link", "b2d-7link", pytest.param("b2d-5link", marks=pytest.mark.xfail(
-    strict=True, reason="known limitation: b2d-5link runs down the flight at ~0.9 m/s against 0.5 (each 5 cm "
-    "step releases 1.5 J, and foot placement alone does not shed it), so judged on arrival it is too fast"))])
+@pytest.mark.parametrize("body", ["b2d-3link", "b2d-5link", "b2d-7link"])
 def test_reference_descends_stairs(body):
-    """At the commanded speed, judged when the CG has passed the flight."""
+    """At the commanded speed, judged when the CG has passed the flight: b2d-5link ran down it at ~0.9
+    m/s before its knees rode the flight's ramp and it braked harder when too fast."""
     metrics, trajectory = run_reference(body, "stairs", direction="down")
     assert metrics.is_success and abs(metrics.speed_error) < 0.1
     assert trajectory.com[-1][1] < trajectory.com[0][1] - 5 * 0.05 + 0.1  # a flight (5 x 5 cm) lower
