@@ -88,7 +88,7 @@ K_SPEED_INTEGRAL = 0.2  # 1/s, foot placement per m of accumulated speed error (
 MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
 K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
 # s, the same when too fast, where a body needs more (the thesis tuned its walking gains per body, Tables
-# 6.15-6.19): b2d-5link, on point feet with no ankle to brake, runs down a flight at 0.7 m/s with 0.1
+# 6.15-6.19): b2d-5link, on point feet with no ankle to brake, ran down a flight at 0.6-0.8 m/s with 0.1
 BRAKE_GAIN = {"b2d-5link": 0.2}
 MAX_REACH = 0.3  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
@@ -320,7 +320,8 @@ class WalkingReference:
         if abs(speed - target) < 0.5 * target:  # integrating only near the command: no wind-up while starting
             phase.speed_error_integral = float(np.clip(phase.speed_error_integral + (speed - target) * self.dt,
                                                        -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
-        reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + (self._brake_gain if speed > target else K_SPEED) * (speed - target)
+        gain = self._brake_gain if speed > target else K_SPEED
+        reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + gain * (speed - target)
                  + K_SPEED_INTEGRAL * phase.speed_error_integral)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
         hip = frames[self._legs[swing].upper][:2]

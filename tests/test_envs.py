@@ -129,8 +129,8 @@ def test_balancing_reward_pays_only_for_what_success_asks():
     assert reward_terms(spinning, np.zeros(2))["still"] == pytest.approx(0.1)
 
 
-@pytest.mark.parametrize("later_speed, early_speed", [(0.3, 0.9), (0.5, 0.5)])
-def test_walk_success_is_judged_on_arrival(later_speed, early_speed):
+@pytest.mark.parametrize("early_speed, later_speed", [(0.9, 0.3), (0.5, 0.5)])
+def test_walk_success_is_judged_on_arrival(early_speed, later_speed):
     """Covering the distance too fast is a failure, however slowly the body walks on afterwards
     (over the whole 12 s the mean would come back within the tolerance)."""
     from types import SimpleNamespace
@@ -138,7 +138,9 @@ def test_walk_success_is_judged_on_arrival(later_speed, early_speed):
     from bipeds.envs.walking import STARTUP_TIME, Walk
 
     task = Walk(target_speed=0.5, distance=3.0)
-    params = bipeds.make("b2d-5link", "walk").unwrapped.params
+    env = bipeds.make("b2d-5link", "walk")
+    params = env.unwrapped.params
+    env.close()
     task.bind(params)
     n = len(params.pads)
 
