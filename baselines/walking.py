@@ -180,8 +180,9 @@ class WalkingReference:
                  target_speed, stairs: Stairs | None = None):
         self.params, self.dt = params, dt
         self.target_speed = target_speed  # callable time -> m/s (the task's command)
-        # surface information (5.7.4): a flight of stairs' rise adds to the swing foot's lift, and going
-        # down it the stance knee yields at a fixed gradient (its drops come at edges no estimate foresees)
+        # surface information (5.7.4): a flight of stairs' rise adds to the swing foot's lift, its mean slope
+        # sets the lean, and going down it a stance knee follows its ramp (its drops come at edges no estimate
+        # foresees)
         self.stairs = stairs
         self.clearance = CLEARANCE + (stairs.rise if stairs is not None else 0.0)
         self.layout = ObservationLayout(observation_names)
@@ -316,7 +317,8 @@ class WalkingReference:
         stance, swing = phase.stance, phase.swing
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
         speed, target = float(cg_velocity[0]), self.target_speed(self._time)
-        height = max(float(cg[1]) - self._foot(frames, stance)[1], 0.1)
+        stance_foot = self._foot(frames, stance)
+        height = max(float(cg[1]) - stance_foot[1], 0.1)
         if abs(speed - target) < 0.5 * target:  # integrating only near the command: no wind-up while starting
             phase.speed_error_integral = float(np.clip(phase.speed_error_integral + (speed - target) * self.dt,
                                                        -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
@@ -334,8 +336,7 @@ class WalkingReference:
         swinging = not (phase.double or rear_down)
         stance_leg = self._legs[stance]
         if self.stairs is not None:
-            sink, sink_rate = self._stairs_sink(float(cg[0]), speed, self._foot(frames, stance)[0],
-                                                stance_leg.knee is not None)
+            sink, sink_rate = self._stairs_sink(float(cg[0]), speed, stance_foot[0], stance_leg.knee is not None)
         else:
             sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope)
         strokes = {seg.joint: 0.0 for seg in self._extensions}

@@ -96,7 +96,7 @@ class Walk(Task):
         self._x0 = float(reading.com[0])
         self._x_startup = None
         self._commanded = 0.0  # integral of the command since STARTUP_TIME
-        self._reached = None  # until the distance is covered; then whether it was at the commanded speed
+        self._arrival = None  # (mean speed, mean command) once the distance is covered: what success is judged by
 
     def reward_terms(self, state, reading, action):
         effort = math.sqrt(float(action @ action) / len(action))
@@ -121,18 +121,18 @@ class Walk(Task):
         speed = (x - self._x_startup) / elapsed if elapsed > 0 else 0.0
         commanded = self._commanded / elapsed if elapsed > 0 else self.command(time)
         covered = x - self._x0
-        if self._reached is None and covered >= self.goal_distance() and elapsed > 0:  # judged once, on arrival
-            self._reached = abs(speed - commanded) <= SPEED_TOLERANCE * commanded
-            self._arrival = (speed, speed - commanded)
-        if self._reached is not None:  # from arrival on, the figures success was judged by
-            speed, error = self._arrival
-        else:
-            error = speed - commanded
+        if self._arrival is None and covered >= self.goal_distance() and elapsed > 0:  # judged once, on arrival
+            self._arrival = (speed, commanded)
+        if self._arrival is not None:  # from arrival on, the figures success was judged by
+            speed, commanded = self._arrival
         return {"distance": covered, "speed": speed, "target_speed": self.command(time),
-                "speed_error": error, **self.gait.metrics()}
+                "speed_error": speed - commanded, **self.gait.metrics()}
 
     def succeeded(self, balanced_time: float) -> bool:
-        return bool(self._reached)
+        if self._arrival is None:
+            return False
+        speed, commanded = self._arrival
+        return abs(speed - commanded) <= SPEED_TOLERANCE * commanded
 
 
 class InclineWalk(Walk):

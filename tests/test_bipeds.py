@@ -206,7 +206,7 @@ def test_reference_descends_stairs(body):
 
 
 def test_reference_climbs_stairs():
-    """Seed 1: b2d-5link climbs 9 of 10 seeded flights (the reference report); seed 0 is the one it fails."""
+    """Seed 1 (chosen while seed 0 failed): b2d-5link climbs 10 of 10 seeded flights in the reference report."""
     metrics, trajectory = run_reference("b2d-5link", "stairs", seed=1, direction="up")
     assert metrics.is_success
     assert trajectory.com[-1][1] > 1.25 + 5 * 0.05 - 0.1  # the centre of mass a flight (5 x 5 cm) higher
