@@ -32,13 +32,13 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   and the leg, not the forward speed, takes up the descent; down a flight of
   stairs, whose drops come at edges the slope estimate cannot foresee, a
   stance knee lowers the hip onto ``STAIRS_YIELD`` of the flight's ramp (its
-  mean slope, known as surface information, 5.7.4) over the tread the foot
-  stands on, so the CG descends with the ramp whichever tread a step lands
-  on (measured over 10 seeds, judged on arrival, with b2d-5link's harder
-  braking: b2d-5link 0 -> 80 %, held-out seeds 100-109 0 -> 80 %; yielding
-  0.4 of the gradient times the travel since each touchdown, as on a slope,
-  it ran down the flight at 0.9 m/s; b2d-3link's extensions do not yield
-  there: it cost 30 points);
+  mean slope, known as surface information, 5.7.4; the whole ramp on
+  b2d-5link) over the tread the foot stands on, so the CG descends with the
+  ramp whichever tread a step lands on (measured over 10 seeds, judged on
+  arrival, with b2d-5link's harder braking: b2d-5link 0 -> 100 %, held-out
+  seeds 100-109 0 -> 100 %; yielding 0.4 of the gradient times the travel
+  since each touchdown, as on a slope, it ran down the flight at 0.9 m/s;
+  b2d-3link's extensions do not yield there: it cost 30 points);
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -97,6 +97,9 @@ TORQUE_CAP = 2.0  # body weights x leg lengths of torque the walker uses at most
 #                   5- and 7-link, 30 N m on the 3-link's 0.5 m legs): an inconsistent contact guess cannot fling a leg
 MIN_YIELD_SLOPE = 0.035  # rad (2 deg), below which a slope estimate is foothold noise: no yield on level ground
 STAIRS_YIELD = 0.75  # of a descending flight's ramp (rise / run) a stance knee's hip follows
+# the whole ramp on b2d-5link: with 0.75 it still ran a flight too fast in 2 of 10 seeds (0 of 10 with 1.0;
+# b2d-7link, braking with its feet, arrived too fast in 3 of 10 with 1.0)
+BODY_STAIRS_YIELD = {"b2d-5link": 1.0}
 MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downhill
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
@@ -204,6 +207,7 @@ class WalkingReference:
         self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
         self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
         self._brake_gain = BRAKE_GAIN.get(params.key, K_SPEED)
+        self.stairs_yield = BODY_STAIRS_YIELD.get(params.key, STAIRS_YIELD)
         self._time = 0.0
         self._phase = Phase()
 
@@ -405,10 +409,10 @@ class WalkingReference:
         gradient = flight.rise / flight.run
         top, bottom = flight.start - flight.run, flight.edges[-1]
         ramp = -gradient * (min(max(cg_x, top), bottom) - top)
-        sink = STAIRS_YIELD * (ramp - flight.height(foot_x))
+        sink = self.stairs_yield * (ramp - flight.height(foot_x))
         if sink >= 0.0:
             return 0.0, 0.0
-        return sink, (-STAIRS_YIELD * gradient * speed if top < cg_x < bottom else 0.0)
+        return sink, (-self.stairs_yield * gradient * speed if top < cg_x < bottom else 0.0)
 
     def _servo(self, kind: str, link: str, frames, reference):
         """Goal for ``link``'s absolute angle tracking ``reference`` = (angle, rate, acceleration)."""

@@ -125,11 +125,12 @@ class Body:
         self.set_state(q, np.zeros_like(q))
         self.client.performCollisionDetection()
 
-    def pad_clearance(self, ground_height) -> float:
-        """Height of the lowest pad surface above the ground, as the body stands now."""
+    def pad_clearances(self, ground_height) -> np.ndarray:
+        """Height of each pad's surface above the ground (``pad_names`` order), as the body stands now."""
         links = self.client.getLinkStates(self.id, self.pad_links, computeForwardKinematics=1)
         a = self.plane_axis
-        return min(link[0][2] - pad.radius - ground_height(link[0][a]) for link, pad in zip(links, self.params.pads))
+        return np.array([link[0][2] - pad.radius - ground_height(link[0][a])
+                         for link, pad in zip(links, self.params.pads)])
 
     # -- readings ------------------------------------------------------------
     def read(self, ground_id: int) -> Reading:

@@ -34,10 +34,12 @@ from bipeds.envs import posture
 from bipeds.envs.rewards import tolerance
 from bipeds.envs.scenarios import THESIS_BALANCES, THESIS_DROPS
 from bipeds.envs.terrain import checked_range
+from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS
 
 REWARD_WEIGHTS = {"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15}
 PUSH_DURATION = 0.1  # s over which a push impulse is spread
 STILL_DROP_RAISE = 0.5  # m the "still" drop is raised above the thesis height
+BEARING_TOLERANCE = 1e-3  # m: a standing body's pads this close to its lowest one share its weight
 
 
 def reward_terms(state: posture.Posture, action: np.ndarray) -> dict[str, float]:
@@ -115,7 +117,24 @@ class Task:
         """Shift ``q`` vertically so the lowest pad is ``clearance`` above the ground."""
         body.set_state(q, qd)
         q = q.copy()
-        q[1] += clearance - body.pad_clearance(terrain.height)
+        q[1] += clearance - body.pad_clearances(terrain.height).min()
+        return q, qd
+
+    @staticmethod
+    def _stand(body, terrain, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Shift ``q`` vertically so the body stands on its lowest pads, sunk by their static
+        deflection under its weight (shared equally; ``PAD_STIFFNESS``).
+
+        The ground then carries the body from the first step.  Placed just touching, it first
+        falls onto its pads while the stance torques push sideways on a half-loaded foot: on one
+        foot it slipped, and bf2d-3link fell in 12 of 30 seeded balances (0 of 30 sunk).
+        """
+        body.set_state(q, qd)
+        clearances = body.pad_clearances(terrain.height)
+        lowest = clearances.min()
+        bearing = np.count_nonzero(clearances < lowest + BEARING_TOLERANCE)
+        q = q.copy()
+        q[1] -= lowest + body.total_mass * GRAVITY / (PAD_STIFFNESS * bearing)
         return q, qd
 
 
@@ -245,7 +264,7 @@ class Balance(Task):
         else:
             angles, extensions = free_leg_pose(body.params) if body.params.legs else ({}, {})
         if self.scenario == "thesis":
-            return self._place(body, terrain, *thesis_balance_state(body, angles), 0.0)
+            return self._stand(body, terrain, *thesis_balance_state(body, angles))
         q = body.joint_vector(0.0, 3.0, angles, extensions=extensions)
         qd = np.zeros_like(q)
         if self.scenario == "random":
@@ -257,7 +276,7 @@ class Balance(Task):
             self.push_force, self.push_window = impulse / PUSH_DURATION, (start, start + PUSH_DURATION)
         else:
             self.push_force, self.push_window = 0.0, (math.inf, math.inf)
-        return self._place(body, terrain, q, qd, 0.0)
+        return self._stand(body, terrain, q, qd)
 
 
 TASKS: dict[str, type[Task]] = {t.name: t for t in (Drop, Balance, Incline)}

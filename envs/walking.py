@@ -88,7 +88,7 @@ class Walk(Task):
         if self.scenario == "random":
             revolute = np.flatnonzero(body.revolute_mask)
             q[revolute] += rng.uniform(-1, 1, len(revolute)) * self.reset_noise_scale
-        return self._place(body, terrain, q, qd, 0.0)
+        return self._stand(body, terrain, q, qd)
 
     def start(self, reading) -> None:
         self.gait.reset()

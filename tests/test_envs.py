@@ -158,6 +158,22 @@ def test_walk_success_is_judged_on_arrival(early_speed, later_speed):
     assert info["speed"] == pytest.approx(early_speed, abs=0.02)
 
 
+@pytest.mark.parametrize("body, task", [("m2d-3link", "balance"), ("bf2d-3link", "balance"), ("b2d-7link", "walk")])
+def test_a_standing_start_rests_on_its_pads(body, task):
+    """Standing starts sink the pads by their static deflection: the ground carries the weight from the
+    first step.  Placed just touching, the pads carried 54-81 % of it and the body fell onto them, and
+    bf2d-3link's stance foot slipped under its hold torques (it fell in 12 of 30 seeded balances)."""
+    env = bipeds.make(body, task, scenario="still")
+    try:
+        env.reset(seed=0)
+        _, _, _, _, info = env.step(np.zeros(env.action_space.shape))
+        weight = env.unwrapped.body.total_mass * 9.81
+        assert info["pad_forces"][:, 1].sum() == pytest.approx(weight, rel=0.05)
+        assert abs(info["com_velocity"][1]) < 0.01
+    finally:
+        env.close()
+
+
 def test_info_carries_the_physical_state():
     env = bipeds.make("m2d-4link", "balance", scenario="still")
     policy = reference_policy(env)

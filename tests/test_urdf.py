@@ -8,7 +8,7 @@ import pytest
 from pybullet_utils import bullet_client
 
 from bipeds.urdf.generate import body_urdf, urdf_path
-from bipeds.urdf.parameters import BODIES, all_parameter_sets
+from bipeds.urdf.parameters import BODIES, GRAVITY, PAD_STIFFNESS, all_parameter_sets
 
 _KNEE_LEG = {"thigh": (0.5, 0.5), "shank": (0.5, 0.5)}
 _FOOT = {"foot": (0.2, 0.3)}
@@ -70,13 +70,15 @@ def test_pybullet_loads_the_thesis_masses(key):
 
 
 def test_leg_length_is_hip_to_ground():
-    """A standing 3-link monoped's hip is exactly thigh + shank above the ground."""
+    """A standing 3-link monoped's hip is thigh + shank above the ground, less its pad's static
+    deflection under the body's weight (it stands sunk by that much)."""
     import bipeds
 
     env = bipeds.make("m2d-3link", "balance", scenario="still")
     try:
         obs, _ = env.reset(seed=0)
-        assert obs[1] == pytest.approx(1.0, abs=1e-9)
+        deflection = env.unwrapped.body.total_mass * GRAVITY / PAD_STIFFNESS
+        assert obs[1] == pytest.approx(1.0 - deflection, abs=1e-6)
     finally:
         env.close()
 
