@@ -21,7 +21,8 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
 * swing leg (eq 5.23): its foot onto the neutral point (5.7.2, after Raibert)
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
   the speed error (``K_SPEED``; when too fast ``BRAKE_GAIN``, per body) and
-  its integral to reach the commanded speed; the path
+  its integral (taken near the command, ``INTEGRATION_FROUDE``) to reach the
+  commanded speed; the path
   (inverse kinematics of thigh and shank, or of leg and extension) is paced
   by the stance leg's rotation, so the foot arrives as the body falls onto
   it, and lifted by ``clearance`` (more on stairs: the surface information of
@@ -86,6 +87,10 @@ MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
 NEUTRAL_FRACTION = 0.6  # of the capture point v sqrt(h / g): a foot there lets the CG vault over it
 K_SPEED_INTEGRAL = 0.2  # 1/s, foot placement per m of accumulated speed error (removes the steady offset)
 MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
+# ... accumulated while the speed is within half the command, or within this fraction of the
+# Froude speed sqrt(g L) of it (L the leg length): slow commands (0.3 m/s) need the integral most, and
+# half of them (0.15 m/s) kept it off while b2d-5link and b2d-7link ran at 0.4-0.55 m/s
+INTEGRATION_FROUDE = 0.11
 K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
 # s, the same when too fast, where a body needs more (the thesis tuned its walking gains per body, Tables
 # 6.15-6.19): b2d-5link, on point feet with no ankle to brake, ran down a flight at 0.6-0.8 m/s with 0.1
@@ -205,6 +210,7 @@ class WalkingReference:
                           for side, pads in self._pads.items()}
         self._legs = {side: self._leg(side) for side in params.legs}
         self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
+        self._integration_band = INTEGRATION_FROUDE * math.sqrt(GRAVITY * self.leg_length)
         self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
         self._brake_gain = BRAKE_GAIN.get(params.key, K_SPEED)
         self.stairs_yield = BODY_STAIRS_YIELD.get(params.key, STAIRS_YIELD)
@@ -323,7 +329,8 @@ class WalkingReference:
         speed, target = float(cg_velocity[0]), self.target_speed(self._time)
         stance_foot = self._foot(frames, stance)
         height = max(float(cg[1]) - stance_foot[1], 0.1)
-        if abs(speed - target) < 0.5 * target:  # integrating only near the command: no wind-up while starting
+        # integrating only near the command: no wind-up while starting
+        if abs(speed - target) < max(0.5 * target, self._integration_band):
             phase.speed_error_integral = float(np.clip(phase.speed_error_integral + (speed - target) * self.dt,
                                                        -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
         gain = self._brake_gain if speed > target else K_SPEED

@@ -181,6 +181,13 @@ def test_walker_brings_its_joints_to_rest_in_the_air():
         env.close()
 
 
+def test_reference_walks_slowly():
+    """0.3 m/s over 2 m in 3 of seeds 0-3 at least (7 of 8 seeds measured): while the speed error was
+    integrated only within half the command (0.15 m/s), b2d-5link ran at 0.4-0.55 m/s in 6 of 8."""
+    runs = [run_reference("b2d-5link", "walk", seed=seed, target_speed=0.3, distance=2.0)[0] for seed in range(4)]
+    assert sum(metrics.is_success for metrics in runs) >= 3
+
+
 def test_reference_follows_a_speed_change():
     """0.5 then 0.8 m/s, each held within the walk task's tolerance (SPEED_TOLERANCE of the command)."""
     metrics, trajectory = run_reference("b2d-5link", "walk", target_speed=0.5, speed_change=(5.0, 0.8))
