@@ -37,7 +37,8 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   b2d-5link) over the tread the foot stands on, so the CG descends with the
   ramp whichever tread a step lands on (measured over 10 seeds, judged on
   arrival, with b2d-5link's harder braking: b2d-5link 0 -> 100 %, held-out
-  seeds 100-109 0 -> 100 %; yielding 0.4 of the gradient times the travel
+  seeds 100-109 0 -> 100 %, 90 % in the reference report with the wider
+  integration band; yielding 0.4 of the gradient times the travel
   since each touchdown, as on a slope, it ran down the flight at 0.9 m/s;
   b2d-3link's extensions do not yield there: it cost 30 points);
   a swing foot level with the ground; the stance ankle passive;
