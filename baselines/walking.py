@@ -1,11 +1,11 @@
 """The walking state machine of thesis 5.7 / Fig 5.7, its goals servoed by computed torque.
 
 Regions and phases (Fig 5.7): *double support* (``DOUBLE_SUPPORT_TIME`` after
-a touchdown: the front leg loading, the rear one unloading, its share of the
-weight ramped to zero) and *single support* (the stance leg carrying the
-body; the rear foot first lifted off, its knee folded or its extension
-retracted, then *swing* and *extension*: the foot carried on a lifted path
-to its touchdown point).  A touchdown of the swing foot swaps the legs: after
+a touchdown, less when fast: ``DOUBLE_SUPPORT_TRAVEL``; the front leg
+loading, the rear one unloading, its share of the weight ramped to zero)
+and *single support* (the stance leg carrying the body; the rear foot first
+lifted off, its knee folded or its extension retracted, then *swing* and
+*extension*: the foot carried on a lifted path to its touchdown point).  A touchdown of the swing foot swaps the legs: after
 ``MIN_SWING_TIME``, or at once if the stance foot has left the ground and the
 swing foot carries the body alone.
 
@@ -78,6 +78,9 @@ from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
 
 BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0}  # rad/s, critically damped
 DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
+# m: above 0.5 m/s double support ends after this much commanded travel, shorter than DOUBLE_SUPPORT_TIME, as
+# human double support shortens with speed (b2d-5link at 1.0 m/s over 4 m: 4 -> 7 of 8 seeds)
+DOUBLE_SUPPORT_TRAVEL = 0.05
 CLEARANCE = 0.08  # m the swing foot rises above the line from liftoff to touchdown
 REACH_DOWN = 0.3  # m per unit of swing phase the foot keeps reaching down after its touchdown point
 EXTENSION_SPEED = 1.0  # m/s an extension's stroke goal moves at most
@@ -261,7 +264,8 @@ class WalkingReference:
         on_ground = {side: bool(contact[rows].any()) for side, rows in self._pad_rows.items()}
         if not any(on_ground.values()):
             return self._hold(q, qd)
-        if phase.double and phase.time >= DOUBLE_SUPPORT_TIME:
+        double_time = self._double_support_time()
+        if phase.double and phase.time >= double_time:
             phase.double, phase.time, phase.lifted = False, 0.0, False
             phase.footholds = (phase.footholds + [self._foot(frames, phase.stance)])[-2:]  # settled, loaded
         elif not phase.double and not phase.lifted and not on_ground[phase.swing]:
@@ -278,7 +282,7 @@ class WalkingReference:
         supporting = self.params.legs if rear_down else (phase.stance,)
         supports = [pad for side in supporting for pad, row in zip(self._pads[side], self._pad_rows[side])
                     if contact[row]]
-        ramp = max(1.0 - phase.time / DOUBLE_SUPPORT_TIME, 0.0) if phase.double else 0.0
+        ramp = max(1.0 - phase.time / double_time, 0.0) if phase.double else 0.0
         share = self.kin.total_mass * GRAVITY * ramp / len(self._pads[phase.swing])
         unloading = {k: share for k, pad in enumerate(supports) if pad in self._pads[phase.swing]}
         # the stance ankle is left passive: the centre of pressure stays under it, inside the foot
@@ -286,6 +290,10 @@ class WalkingReference:
                    if f"{side}_ankle" in self.torque_joint_names]
         forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
         return np.concatenate([self._torque_action(forces), strokes])
+
+    def _double_support_time(self) -> float:
+        """DOUBLE_SUPPORT_TIME, or DOUBLE_SUPPORT_TRAVEL at the commanded speed where that is shorter."""
+        return min(DOUBLE_SUPPORT_TIME, DOUBLE_SUPPORT_TRAVEL / self.target_speed(self._time))
 
     def _hold(self, q, qd) -> np.ndarray:
         """In the air: the joints brought to rest where they are (no support to walk on)."""

@@ -188,6 +188,13 @@ def test_reference_walks_slowly():
     assert sum(metrics.is_success for metrics in runs) >= 3
 
 
+def test_reference_walks_fast():
+    """1.0 m/s over 4 m in 3 of seeds 0-3 at least: with double support held 0.1 s at any speed, b2d-5link
+    took 0.26 m steps at 2.7 steps/s and topped out near 0.7 m/s (0 of these 4 seeds)."""
+    runs = [run_reference("b2d-5link", "walk", seed=seed, target_speed=1.0, distance=4.0)[0] for seed in range(4)]
+    assert sum(metrics.is_success for metrics in runs) >= 3
+
+
 def test_reference_follows_a_speed_change():
     """0.5 then 0.8 m/s, each held within the walk task's tolerance (SPEED_TOLERANCE of the command)."""
     metrics, trajectory = run_reference("b2d-5link", "walk", target_speed=0.5, speed_change=(5.0, 0.8))
