@@ -5,9 +5,10 @@ a touchdown, less when fast: ``DOUBLE_SUPPORT_TRAVEL``; the front leg
 loading, the rear one unloading, its share of the weight ramped to zero)
 and *single support* (the stance leg carrying the body; the rear foot first
 lifted off, its knee folded or its extension retracted, then *swing* and
-*extension*: the foot carried on a lifted path to its touchdown point).  A touchdown of the swing foot swaps the legs: after
-``MIN_SWING_TIME``, or at once if the stance foot has left the ground and the
-swing foot carries the body alone.
+*extension*: the foot carried on a lifted path to its touchdown point).  A
+touchdown of the swing foot swaps the legs: after ``MIN_SWING_TIME``, or at
+once if the stance foot has left the ground and the swing foot carries the
+body alone.
 
 Goals chosen by the state machine (the regulator method of 5.7.3):
 
