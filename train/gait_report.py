@@ -94,6 +94,11 @@ def save_figure(fig, ax, path: Path, xlabel: str, ylabel: str) -> None:
     plt.close(fig)
 
 
+def why_not(metrics) -> str:
+    """Why a walk failed: its fall, or how far its mean speed (judged on arrival) missed the command."""
+    return metrics.termination_reason or f"mean speed {metrics.speed_error:.2f} m/s off the command"
+
+
 def gait_section(out: Path, seed: int = 0) -> list[str]:
     """Markdown lines (and figures in ``out``) comparing each walker's gait with the human figures."""
     out = Path(out)
@@ -115,7 +120,7 @@ def gait_section(out: Path, seed: int = 0) -> list[str]:
         else:
             grf = "-"
         stance = gait.get("stance_fraction", float("nan"))
-        rows.append(f"| {body} | {'yes' if metrics.is_success else 'no (' + str(metrics.termination_reason) + ')'} "
+        rows.append(f"| {body} | {'yes' if metrics.is_success else 'no (' + why_not(metrics) + ')'} "
                     f"| {stance:.0%} | {1 - stance:.0%} | {gait.get('double_support_fraction', float('nan')):.0%} "
                     f"| {60 * gait.get('step_frequency', float('nan')):.0f} | {gait.get('step_length', float('nan')):.2f} "
                     f"| {metrics.mean_speed:.2f} | {grf} |")
