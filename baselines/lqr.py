@@ -42,8 +42,11 @@ THESIS_WEIGHTS = {
     # 6.2.3 one foot: R = diag(20, 1, 1, 1, 1) (the ankle's weight matches the printed K best); Q as 6.2.2
     "b2d-7link": (_FIVE_LINK_ORDER, _FIVE_LINK_Q, ("left_ankle", "left_hip", "left_knee", "right_hip", "right_knee"),
                   (20.0, 1.0, 1.0, 1.0, 1.0)),
-    # 6.2.4 one foot, frontal plane: Q = diag(50, 8, 2000, 5, 50, 5), R = diag(1, 0.5)
-    "bf2d-3link": (("torso", "left_leg", "right_leg"), (50.0, 8.0, 2000.0, 5.0, 50.0, 5.0),
+    # 6.2.4 one foot, frontal plane: Q = diag(50, 8, 2000, 5, 50, 5), R = diag(1, 0.5), on the states of the
+    # frontal equations (4.107-4.109, A.5): stance leg, body, free leg, so the 2000 holds the body near its
+    # equilibrium as 6.2.4's text says.  (A.5's linear model in that order reproduces the printed K within
+    # 0.5 % for a fitted body geometry; with the 2000 on the stance leg no geometry comes within 30 %.)
+    "bf2d-3link": (("left_leg", "torso", "right_leg"), (50.0, 8.0, 2000.0, 5.0, 50.0, 5.0),
                    ("left_hip", "right_hip"), (1.0, 0.5)),
 }
 

@@ -42,6 +42,7 @@ THESIS_DROPS: dict[str, InitialCondition] = {
 
 # balancing test cases given relative to the linearised equilibrium: link -> (angle offset, rate)
 THESIS_BALANCES: dict[str, tuple[str, dict]] = {
-    # Table 6.14: theta_1 (body) 0.05, rate 0.5; theta_2 (stance leg) 0, rate -1.0; theta_3 (free leg) -0.1
-    "bf2d-3link": ("Table 6.14", {"torso": (0.05, 0.5), "left_leg": (0.0, -1.0), "right_leg": (-0.1, 0.0)}),
+    # Table 6.14, in the order of the frontal equations (4.107-4.109, A.5) that 6.2.4's Q and K use:
+    # theta_1 (stance leg) 0.05, rate 0.5; theta_2 (body) 0, rate -1.0; theta_3 (free leg) -0.1
+    "bf2d-3link": ("Table 6.14", {"left_leg": (0.05, 0.5), "torso": (0.0, -1.0), "right_leg": (-0.1, 0.0)}),
 }

@@ -380,8 +380,8 @@ def test_frontal_thesis_case_starts_off_the_equilibrium_by_table_6_14():
     try:
         _, info = env.reset(seed=0)
         equilibrium = one_foot_gains(body_parameters("bf2d-3link"), env.unwrapped.dt).model.equilibrium
-        for k, (link, offset, rate) in enumerate((("torso", 0.05, 0.5), ("left_leg", 0.0, -1.0),
-                                                   ("right_leg", -0.1, 0.0))):
+        for k, (link, offset, rate) in enumerate((("torso", 0.0, -1.0), ("left_leg", 0.05, 0.5),
+                                                   ("right_leg", -0.1, 0.0))):  # link_names order
             assert info["link_angles"][k] == pytest.approx(equilibrium[link] + offset, abs=1e-6)
             assert info["link_rates"][k] == pytest.approx(rate, abs=1e-6)
         assert np.linalg.norm(info["com_velocity"]) > 0.1 and info["pad_contact"][0]

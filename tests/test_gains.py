@@ -68,3 +68,14 @@ def test_cli_gains_json():
     assert data["inputs"] == ["knee", "hip"]
     assert data["states"][0] == "theta_shank" and len(data["K"]) == 2 and len(data["closed_loop_eigenvalues"]) == 6
     np.testing.assert_allclose(-np.array(data["K"]), PRINTED_3LINK, rtol=2e-5, atol=2e-3)
+
+
+def test_frontal_weights_hold_the_body_as_6_2_4_says():
+    """6.2.4's Q (50, 8, 2000, 5, 50, 5) is on the states of eqs 4.107-4.109 (stance leg, body, free leg):
+    its 2000 keeps the body near its equilibrium, as the text says."""
+    from bipeds.baselines.biped_balance import one_foot_gains
+
+    gains = one_foot_gains(BODIES["bf2d-3link"])
+    weight = dict(zip(gains.model.states, np.diag(gains.Q)))
+    assert weight["theta_torso"] == 2000.0 and weight["theta_left_leg"] == 50.0
+    assert weight["dtheta_left_leg"] == 8.0 and weight["theta_right_leg"] == 50.0
