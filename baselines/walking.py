@@ -23,7 +23,8 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
   the speed error (``K_SPEED``; when too fast ``BRAKE_GAIN``, per body) and
   its integral (taken near the command, ``INTEGRATION_FROUDE``) to reach the
-  commanded speed; the path
+  commanded speed, and never beyond the capture point of the step's mean
+  speed (``VAULT_LIMIT``); the path
   (inverse kinematics of thigh and shank, or of leg and extension) is paced
   by the stance leg's rotation, so the foot arrives as the body falls onto
   it, and lifted by ``clearance`` (more on stairs: the surface information of
@@ -111,6 +112,12 @@ STAIRS_YIELD = 0.75  # of a descending flight's ramp (rise / run) a stance knee'
 # b2d-7link, braking with its feet, arrived too fast in 3 of 10 with 1.0)
 BODY_STAIRS_YIELD = {"b2d-5link": 1.0}
 MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downhill
+# of the capture point vm sqrt(h / g), vm the CG's mean speed since the stance foot touched down: no foot
+# lands farther ahead, where the body could not vault over it.  The instantaneous speed swells while the
+# swing leg is thrown forward (b2d-3link: 0.5 -> 0.9 m/s), and a foot placed for that stopped the body and
+# rolled it back (its still-start walk stalled at 6 s); over 20 seeds the 15 walking cells are unchanged (266)
+VAULT_LIMIT = 1.0
+MIN_VAULT_TIME = 0.05  # s of the step before its mean speed counts
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 
 
@@ -180,6 +187,7 @@ class Phase:
     speed_error_integral: float = 0.0  # m, the integral of (CG speed - command)
     liftoff_point: tuple = (0.0, 0.0)  # (x, z) of the swing leg's end point when its foot lifted
     touchdown_x: float | None = None  # m, the CG's x when the stance foot touched down
+    touchdown_time: float = 0.0  # s, when it did
 
     @property
     def swing(self) -> str:
@@ -277,6 +285,7 @@ class WalkingReference:
               and (phase.swing_time >= MIN_SWING_TIME or not on_ground[phase.stance])):  # early, if it bears alone
             phase.stance, phase.double, phase.time = phase.swing, True, 0.0
             phase.touchdown_x = float(self.kin.center_of_mass(q, qd)[0][0])
+            phase.touchdown_time = self._time
         # while the rear foot touches it is a support whose load ramps to zero (unloading, Fig 5.7)
         rear_down = on_ground[phase.swing] and not phase.lifted
         goals, strokes = self._goals(q, qd, frames, phase, rear_down, on_ground[phase.swing])
@@ -347,6 +356,10 @@ class WalkingReference:
         reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + gain * (speed - target)
                  + K_SPEED_INTEGRAL * phase.speed_error_integral)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
+        elapsed = self._time - phase.touchdown_time
+        if phase.touchdown_x is not None and elapsed > MIN_VAULT_TIME:  # never beyond what the step can vault
+            mean_speed = (float(cg[0]) - phase.touchdown_x) / elapsed
+            reach = min(reach, VAULT_LIMIT * max(mean_speed, 0.0) * math.sqrt(height / GRAVITY))
         hip = frames[self._legs[swing].upper][:2]
         touchdown = (float(cg[0]) + reach, self._end_point(frames, stance)[1])
         touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical

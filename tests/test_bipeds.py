@@ -188,6 +188,17 @@ def test_reference_walks_slowly():
     assert sum(metrics.is_success for metrics in runs) >= 3
 
 
+def test_reference_walks_from_a_still_start_without_stalling():
+    """The gait report's episode (scenario "still", seed 0): b2d-3link placed a foot for the speed swelled
+    by its swing leg (0.9 m/s at 0.5 commanded), stopped over it and rolled back for a second, arriving
+    at 0.35 m/s.  No step may now stand still or go back (one step takes well under a second)."""
+    metrics, trajectory = run_reference("b2d-3link", "walk", scenario="still")
+    assert metrics.is_success
+    time, x = np.array(trajectory.time), np.array([com[0] for com in trajectory.com])
+    starts = np.arange(2.0, time[-1] - 1.0, 0.25)
+    assert np.min(np.interp(starts + 1.0, time, x) - np.interp(starts, time, x)) > 0.2  # m in any second
+
+
 def test_reference_walks_fast():
     """1.0 m/s over 4 m in 3 of seeds 0-3 at least: with double support held 0.1 s at any speed, b2d-5link
     took 0.26 m steps at 2.7 steps/s and topped out near 0.7 m/s (0 of these 4 seeds)."""
