@@ -22,7 +22,8 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
 * swing leg (eq 5.23): its foot onto the neutral point (5.7.2, after Raibert)
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
   the speed error (``K_SPEED``; when too fast ``BRAKE_GAIN``, per body) and
-  its integral (taken near the command, ``INTEGRATION_FROUDE``) to reach the
+  its integral (taken near the command, ``INTEGRATION_FROUDE``; unwound
+  beyond it on ``UNWINDING`` bodies) to reach the
   commanded speed, and never beyond the capture point of the step's mean
   speed (``VAULT_LIMIT``); the path
   (inverse kinematics of thigh and shank, or of leg and extension) is paced
@@ -97,6 +98,12 @@ MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
 # Froude speed sqrt(g L) of it (L the leg length): slow commands (0.3 m/s) need the integral most, and
 # half of them (0.15 m/s) kept it off while b2d-5link and b2d-7link ran at 0.4-0.55 m/s
 INTEGRATION_FROUDE = 0.11
+# bodies whose integral, outside that band, runs back toward zero (at the band's rate) when the error opposes
+# it, instead of being held: b2d-3link, slow on a flight (0.35-0.45 m/s, integral near -0.35 m), ran away to
+# 1-2.5 m/s on the level beyond it and fell (stairs down, seeds 0-29: 20 -> 29 of 30; its five walking cells
+# 122 -> 133 of 150).  b2d-7link's CG speed crosses the band within its steps, and unwinding there lost the
+# correction it needs downhill (stairs down, seeds 0-19: 18 -> 14 of 20)
+UNWINDING = {"b2d-3link"}
 K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
 # s, the same when too fast, where a body needs more (the thesis tuned its walking gains per body, Tables
 # 6.15-6.19): b2d-5link, on point feet with no ankle to brake, ran down a flight at 0.6-0.8 m/s with 0.1
@@ -226,6 +233,7 @@ class WalkingReference:
         self._integration_band = INTEGRATION_FROUDE * math.sqrt(GRAVITY * self.leg_length)
         self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
         self._brake_gain = BRAKE_GAIN.get(params.key, K_SPEED)
+        self._unwinds = params.key in UNWINDING
         self.stairs_yield = BODY_STAIRS_YIELD.get(params.key, STAIRS_YIELD)
         self._time = 0.0
         self._phase = Phase()
@@ -349,9 +357,11 @@ class WalkingReference:
         stance_foot = self._foot(frames, stance)
         height = max(float(cg[1]) - stance_foot[1], 0.1)
         # integrating only near the command: no wind-up while starting
-        if abs(speed - target) < max(0.5 * target, self._integration_band):
-            phase.speed_error_integral = float(np.clip(phase.speed_error_integral + (speed - target) * self.dt,
-                                                       -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
+        error, band = speed - target, max(0.5 * target, self._integration_band)
+        if abs(error) >= band:  # outside the band: held, or on an unwinding body run back at the band's rate
+            error = math.copysign(band, error) if self._unwinds and phase.speed_error_integral * error < 0 else 0.0
+        phase.speed_error_integral = float(np.clip(phase.speed_error_integral + error * self.dt,
+                                                   -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
         gain = self._brake_gain if speed > target else K_SPEED
         reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + gain * (speed - target)
                  + K_SPEED_INTEGRAL * phase.speed_error_integral)

@@ -235,6 +235,14 @@ def test_reference_descends_stairs(body):
             assert trajectory.com[-1][1] < trajectory.com[0][1] - 5 * 0.05 + 0.1  # a flight (5 x 5 cm) lower
 
 
+def test_b2d_3link_walks_on_past_the_flight_without_running_away():
+    """Slow on the flight, b2d-3link's speed integral sat near -0.35 m; held outside the integration band,
+    it drove the body to 1-2.5 m/s on the level beyond and it fell (seeds 11 and 12 of these; 3 of 5).
+    It now unwinds there (UNWINDING); the episode runs on to its 12 s limit after the CG arrives."""
+    runs = [run_reference("b2d-3link", "stairs", seed=seed, direction="down")[0] for seed in range(10, 15)]
+    assert sum(metrics.is_success and not metrics.fell for metrics in runs) >= 4
+
+
 def test_reference_climbs_stairs():
     """Seed 1 (chosen while seed 0 failed): b2d-5link climbs 10 of 10 seeded flights in the reference report."""
     metrics, trajectory = run_reference("b2d-5link", "stairs", seed=1, direction="up")
