@@ -21,8 +21,16 @@ from bipeds.envs.kinematics import PlanarKinematics
 from bipeds.envs.scenarios import THESIS_DROPS
 from bipeds.urdf.parameters import GRAVITY, BodyParameters
 
-FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos
+FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos (in a long flight)
 FLIGHT_DAMPING = 0.8  # damping ratio of the flight-phase PD servos
+# A flight shorter than SETTLE / FLIGHT_FREQUENCY (0.8 s) is too short for those servos to settle in: they
+# are stiffened, critically damped, to natural frequency SETTLE / (time to touchdown), up to
+# MAX_FLIGHT_FREQUENCY (half the 120 Hz control rate), so the leg arrives at rest.  At 15 rad/s a drop of
+# 0.15-0.25 s landed the foot still swinging at 0.6-1.2 m/s past the CG, and the ground's friction flung the
+# body.  Random drops, seeds 0-39: m2d-3link 23 -> 37, b2d-5link (its virtual leg) 18 -> 30, b2d-3link
+# 35 -> 39, m2d-4link 37 -> 40, m2d-2link 39 -> 40; the thesis' drops (flights near 1 s) are unchanged
+SETTLE = 12.0
+MAX_FLIGHT_FREQUENCY = 60.0  # rad/s
 # the touchdown pose trades, in least squares: missing the 5.6.2 foot position
 # (per m), the body link's predicted tilt at touchdown (per rad) and knee bend (per rad)
 MISS_WEIGHT = 10.0
@@ -35,8 +43,9 @@ class MonopedReference:
     """``predict(obs) -> (action, state)`` in the shape of a stable-baselines3 policy.
 
     ``state`` is the number of control steps since a pad last touched the
-    ground, one per environment; contact bounces shorter than
-    ``AIRBORNE_TIME`` after a touchdown keep the balance controller in charge.
+    ground, one per environment (``AIRBORNE_TIME`` worth at the episode's
+    start); contact bounces shorter than ``AIRBORNE_TIME`` after a touchdown
+    keep the balance controller in charge.
     """
 
     def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
@@ -59,6 +68,7 @@ class MonopedReference:
                                  if s.kind == "revolute" and s.joint not in (None, "hip") and s.name not in self.foot_links]
         self._servo_gains = {j: self._pd_gains(j) for j in self.torque_joint_names}
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
+        self.dt = dt
         self._state = None
 
     @classmethod
@@ -77,22 +87,26 @@ class MonopedReference:
         keep = state is None
         state = self._state if keep else state
         if state is None or len(state) != len(batch):
-            state = np.full(len(batch), np.iinfo(np.int64).max // 2)
+            state = np.full(len(batch), self._airborne_steps - 1)  # airborne from the first step on
         state = np.array(state, dtype=np.int64)
         if episode_start is not None:
-            state[np.asarray(episode_start, dtype=bool).reshape(-1)] = np.iinfo(np.int64).max // 2
+            state[np.asarray(episode_start, dtype=bool).reshape(-1)] = self._airborne_steps - 1
         actions = np.empty((len(batch), self.n_actions), np.float32)
         for k, obs in enumerate(batch):
             state[k] = 0 if (obs[2 * self.n:] > 0.5).any() else state[k] + 1
-            actions[k] = self._act(obs, landed=state[k] < self._airborne_steps)
+            actions[k] = self._act(obs, steps=int(state[k]))
         if keep:
             self._state = state
         return (actions if observation.ndim == 2 else actions[0]), (None if keep else state)
 
     # -- control laws ------------------------------------------------------------
-    def _act(self, obs: np.ndarray, landed: bool) -> np.ndarray:
+    def _act(self, obs: np.ndarray, steps: int) -> np.ndarray:
+        """``steps``: control steps since a pad last touched (the policy's state)."""
         q, qd = obs[: self.n], obs[self.n: 2 * self.n]
-        torques = self._balance(q, qd) if landed else self._land(q, qd)
+        if steps < self._airborne_steps:
+            torques = self._balance(q, qd)
+        else:
+            torques = self._land(q, qd, (steps - self._airborne_steps) * self.dt)
         action = np.zeros(self.n_actions)
         scaled = torques / self.torque_limits
         action[: len(torques)] = scaled / max(1.0, float(np.abs(scaled).max(initial=0.0)))  # keep u's direction
@@ -109,10 +123,16 @@ class MonopedReference:
         torques[self._input_rows] = u
         return torques
 
-    def _land(self, q, qd) -> np.ndarray:
-        """Flight: servo the joints to the touchdown pose of 5.6.2."""
+    def _land(self, q, qd, elapsed: float) -> np.ndarray:
+        """Flight: servo the joints to the touchdown pose of 5.6.2, stiffened so that they settle
+        within a short flight (``elapsed`` s airborne so far, plus the time to touchdown)."""
         targets = self.touchdown_pose(q, qd)
         frames = self.kin.frames(q, qd)
+        remaining = self.time_to_touchdown(q, qd)
+        stiffer = damper = 1.0
+        if elapsed + remaining < SETTLE / FLIGHT_FREQUENCY:  # too short a flight to settle in: settle by touchdown
+            frequency = min(max(FLIGHT_FREQUENCY, SETTLE / max(remaining, 1e-3)), MAX_FLIGHT_FREQUENCY)
+            stiffer, damper = (frequency / FLIGHT_FREQUENCY) ** 2, frequency / (FLIGHT_FREQUENCY * FLIGHT_DAMPING)
         torques = np.zeros(len(self.torque_joint_names))
         for k, joint in enumerate(self.torque_joint_names):
             child = self._joint_child[joint]
@@ -122,8 +142,14 @@ class MonopedReference:
                 column = self.joint_names.index(joint)
                 angle, rate, goal = q[column], qd[column], targets[column]
             kp, kd = self._servo_gains[joint]
-            torques[k] = kp * (goal - angle) - kd * rate
+            torques[k] = stiffer * kp * (goal - angle) - damper * kd * rate
         return torques
+
+    def time_to_touchdown(self, q: np.ndarray, qd: np.ndarray) -> float:
+        """Seconds until the pin point, falling with the CG's vertical velocity, meets level ground at z = 0."""
+        _, cg_velocity = self.kin.center_of_mass(q, qd)
+        fall = max(self.kin.point(self.kin.frames(q, qd), self.pin_link, self.pin_along)[1], 0.0)
+        return (cg_velocity[1] + math.sqrt(cg_velocity[1] ** 2 + 2 * GRAVITY * fall)) / GRAVITY
 
     def touchdown_pose(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """Joint vector to land in: hip (and knee) angles that put the foot
@@ -142,8 +168,7 @@ class MonopedReference:
         l_cg = math.hypot(cg[0] - foot[0], cg[1] - foot[1])
         theta = touchdown_angle(max(cg[1], 1e-3), cg_velocity[0], cg_velocity[1], l_cg)  # level ground at z = 0
         offset = l_cg * math.sin(theta)
-        fall = max(foot[1], 0.0)
-        t_touchdown = (cg_velocity[1] + math.sqrt(cg_velocity[1] ** 2 + 2 * GRAVITY * fall)) / GRAVITY
+        t_touchdown = self.time_to_touchdown(q, qd)
         momentum = self.kin.angular_momentum_row(q)
         pitch, hip = self.joint_names.index("root_pitch"), self.joint_names.index("hip")
         drift = momentum @ qd / momentum[pitch] * t_touchdown

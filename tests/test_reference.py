@@ -54,9 +54,16 @@ def test_balance_survives_perturbation_and_push(body, seed):
     assert metrics.is_success and not metrics.fell
 
 
-@pytest.mark.parametrize("body", ["m2d-2link", "m2d-4link"])
+@pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])
 def test_drop_onto_a_gentle_incline(body):
     assert outcome(body, "incline", scenario="still", slope_deg=5.0).is_success
+
+
+def test_knee_monoped_lands_its_seeded_drops():
+    """Seeded drops from 0.05-0.5 m at up to 1 m/s sideways and 2 m/s up: the flight servos, at their long-flight
+    15 rad/s, landed the foot still swinging at 0.6-1.2 m/s past the CG in flights of 0.15-0.25 s, and the
+    ground's friction flung the body (5 of these 10 balanced); stiffened to settle by touchdown, 9 do."""
+    assert sum(outcome("m2d-3link", "drop", seed=seed).is_success for seed in range(10)) >= 8
 
 
 CENTRED_DROP = dict(vx_range=(0.0, 0.0), vz_range=(0.0, 0.0), reset_noise_scale=0.0, drop_height=(0.2, 0.2))
