@@ -28,7 +28,7 @@ FLIGHT_DAMPING = 0.8  # damping ratio of the flight-phase PD servos
 # MAX_FLIGHT_FREQUENCY (half the 120 Hz control rate), so the leg arrives at rest.  At 15 rad/s a drop of
 # 0.15-0.25 s landed the foot still swinging at 0.6-1.2 m/s past the CG, and the ground's friction flung the
 # body.  Random drops, seeds 0-39: m2d-3link 23 -> 37, b2d-5link (its virtual leg) 18 -> 30, b2d-3link
-# 35 -> 39, m2d-4link 37 -> 40, m2d-2link 39 -> 40; the thesis' drops (flights near 1 s) are unchanged
+# 35 -> 39, m2d-4link 37 -> 40, m2d-2link 39 -> 40; the monopeds' thesis drops (flights of 1.1 s) are unchanged
 SETTLE = 12.0
 MAX_FLIGHT_FREQUENCY = 60.0  # rad/s
 # the touchdown pose trades, in least squares: missing the 5.6.2 foot position
