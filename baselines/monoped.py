@@ -37,6 +37,12 @@ MISS_WEIGHT = 10.0
 KNEE_WEIGHT = 0.5
 HIP_REACH = 1.2  # rad, the largest hip (and knee) angle the landing servo asks for
 AIRBORNE_TIME = 0.15  # s without pad contact before a landed body counts as airborne again
+# weight of each new balance torque against the last one sent (a first-order low-pass, 12 ms): the sampled
+# LQR on a foot touching the ground unloaded chattered at the control rate (b2d-5link's knees +-250 N m,
+# alternating every step, until the joints ran away), and its spikes of traction slipped low-friction feet.
+# Random drops, seeds 0-39: b2d-5link 30 -> 36, the others within a seed; at mu = 0.1 (seeds 0-3) m2d-2link,
+# m2d-4link and b2d-7link 0 -> 4 of 4, b2d-5link 0 -> 3
+TORQUE_SMOOTHING = 0.5
 
 
 class MonopedReference:
@@ -70,6 +76,7 @@ class MonopedReference:
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
         self.dt = dt
         self._state = None
+        self._sent = None  # per environment, the balance torques last sent (NaN after a flight)
 
     @classmethod
     def for_env(cls, env) -> "MonopedReference":
@@ -80,6 +87,7 @@ class MonopedReference:
     def reset(self) -> None:
         """Forget the contact history kept when ``predict`` is called without ``state``."""
         self._state = None
+        self._sent = None
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
@@ -89,24 +97,33 @@ class MonopedReference:
         if state is None or len(state) != len(batch):
             state = np.full(len(batch), self._airborne_steps - 1)  # airborne from the first step on
         state = np.array(state, dtype=np.int64)
+        if self._sent is None or len(self._sent) != len(batch):
+            self._sent = np.full((len(batch), len(self.torque_joint_names)), np.nan)
         if episode_start is not None:
-            state[np.asarray(episode_start, dtype=bool).reshape(-1)] = self._airborne_steps - 1
+            starting = np.asarray(episode_start, dtype=bool).reshape(-1)
+            state[starting] = self._airborne_steps - 1
+            self._sent[starting] = np.nan
         actions = np.empty((len(batch), self.n_actions), np.float32)
         for k, obs in enumerate(batch):
             state[k] = 0 if (obs[2 * self.n:] > 0.5).any() else state[k] + 1
-            actions[k] = self._act(obs, steps=int(state[k]))
+            actions[k] = self._act(obs, steps=int(state[k]), sent=self._sent[k])
         if keep:
             self._state = state
         return (actions if observation.ndim == 2 else actions[0]), (None if keep else state)
 
     # -- control laws ------------------------------------------------------------
-    def _act(self, obs: np.ndarray, steps: int) -> np.ndarray:
-        """``steps``: control steps since a pad last touched (the policy's state)."""
+    def _act(self, obs: np.ndarray, steps: int, sent: np.ndarray) -> np.ndarray:
+        """``steps``: control steps since a pad last touched (the policy's state); ``sent``: this
+        environment's last balance torques, updated in place."""
         q, qd = obs[: self.n], obs[self.n: 2 * self.n]
         if steps < self._airborne_steps:
             torques = self._balance(q, qd)
+            if not np.isnan(sent).any():
+                torques = TORQUE_SMOOTHING * torques + (1.0 - TORQUE_SMOOTHING) * sent
+            sent[:] = torques
         else:
             torques = self._land(q, qd, (steps - self._airborne_steps) * self.dt)
+            sent[:] = np.nan
         action = np.zeros(self.n_actions)
         scaled = torques / self.torque_limits
         action[: len(torques)] = scaled / max(1.0, float(np.abs(scaled).max(initial=0.0)))  # keep u's direction

@@ -75,10 +75,18 @@ def test_low_friction_balances_when_the_cg_lands_over_the_foot(body):
     assert outcome(body, "drop", mu=0.1, **CENTRED_DROP).is_success
 
 
+def test_seeded_drops_balance_on_low_friction():
+    """At mu = 0.1 the LQR's torques, alternating in sign at the control rate on a touching but unloaded
+    foot, slipped it: 0 of these 4 balanced on m2d-4link before they were smoothed (TORQUE_SMOOTHING)."""
+    assert sum(outcome("m2d-4link", "drop", seed=seed, mu=0.1).is_success for seed in range(4)) >= 3
+
+
 def test_low_friction_fails_when_the_landing_is_offset():
-    """... while recovering from a large contact offset needed far more friction."""
-    assert not outcome("m2d-2link", "drop", scenario="still", mu=0.1).is_success
-    assert outcome("m2d-2link", "drop", scenario="still", mu=1.0).is_success
+    """... while recovering from a large contact offset needed far more friction: the thesis drop lands at
+    2 m/s with the foot well ahead of the CG.  (The still drop's offset no longer shows it: since the balance
+    torques stopped chattering at the control rate, it balances at mu = 0.1.)"""
+    assert not outcome("m2d-2link", "drop", scenario="thesis", mu=0.1).is_success
+    assert outcome("m2d-2link", "drop", scenario="thesis", mu=1.0).is_success
 
 
 def test_reference_policy_uses_only_the_observation():
