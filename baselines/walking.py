@@ -21,9 +21,9 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   down 50 -> 100 %, 100 -> 70 %, 90 -> 100 %);
 * swing leg (eq 5.23): its foot onto the neutral point (5.7.2, after Raibert)
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
-  the speed error (``K_SPEED``; when too fast ``BRAKE_GAIN``, per body) and
-  its integral (taken near the command, ``INTEGRATION_FROUDE``; unwound
-  beyond it on ``UNWINDING`` bodies) to reach the
+  the speed error (``K_SPEED``; when too fast a body's ``brake_gain``) and
+  its integral (taken near the command, ``INTEGRATION_FROUDE``; beyond it
+  unwound on bodies that ``unwind``, ``BODY_TUNING``) to reach the
   commanded speed, and never beyond the capture point of the step's mean
   speed (``VAULT_LIMIT``); the path
   (inverse kinematics of thigh and shank, or of leg and extension) is paced
@@ -98,16 +98,7 @@ MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
 # Froude speed sqrt(g L) of it (L the leg length): slow commands (0.3 m/s) need the integral most, and
 # half of them (0.15 m/s) kept it off while b2d-5link and b2d-7link ran at 0.4-0.55 m/s
 INTEGRATION_FROUDE = 0.11
-# bodies whose integral, outside that band, runs back toward zero (at the band's rate) when the error opposes
-# it, instead of being held: b2d-3link, slow on a flight (0.35-0.45 m/s, integral near -0.35 m), ran away to
-# 1-2.5 m/s on the level beyond it and fell (stairs down, seeds 0-29: 20 -> 29 of 30; its five walking cells
-# 122 -> 133 of 150).  b2d-7link's CG speed crosses the band within its steps, and unwinding there lost the
-# correction it needs downhill (stairs down, seeds 0-19: 18 -> 14 of 20)
-UNWINDING = {"b2d-3link"}
 K_SPEED = 0.1  # s, foot placement per m/s of speed error (5.7.2)
-# s, the same when too fast, where a body needs more (the thesis tuned its walking gains per body, Tables
-# 6.15-6.19): b2d-5link, on point feet with no ankle to brake, ran down a flight at 0.6-0.8 m/s with 0.1
-BRAKE_GAIN = {"b2d-5link": 0.2}
 MAX_REACH = 0.3  # fraction of the leg length a foot may land ahead of / behind the CG
 KNEE_FOLD = 0.9  # rad the swing knee folds at mid-swing
 STANCE_KNEE = -0.15  # rad, the stance knee's flexion: slack that lets the rear foot lift
@@ -115,9 +106,6 @@ TORQUE_CAP = 2.0  # body weights x leg lengths of torque the walker uses at most
 #                   5- and 7-link, 30 N m on the 3-link's 0.5 m legs): an inconsistent contact guess cannot fling a leg
 MIN_YIELD_SLOPE = 0.035  # rad (2 deg), below which a slope estimate is foothold noise: no yield on level ground
 STAIRS_YIELD = 0.75  # of a descending flight's ramp (rise / run) a stance knee's hip follows
-# the whole ramp on b2d-5link: with 0.75 it still ran a flight too fast in 2 of 10 seeds (0 of 10 with 1.0;
-# b2d-7link, braking with its feet, arrived too fast in 3 of 10 with 1.0)
-BODY_STAIRS_YIELD = {"b2d-5link": 1.0}
 MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downhill
 # of the capture point vm sqrt(h / g), vm the CG's mean speed since the stance foot touched down: no foot
 # lands farther ahead, where the body could not vault over it.  The instantaneous speed swells while the
@@ -126,6 +114,31 @@ MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downh
 VAULT_LIMIT = 1.0
 MIN_VAULT_TIME = 0.05  # s of the step before its mean speed counts
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
+
+
+@dataclass(frozen=True)
+class BodyTuning:
+    """Where a body departs from the shared constants (the thesis, too, tuned its walking gains per body,
+    Tables 6.15-6.19)."""
+
+    brake_gain: float = K_SPEED  # s, K_SPEED's counterpart when too fast
+    stairs_yield: float = STAIRS_YIELD
+    # outside the integration band the speed integral runs back toward zero (at the band's rate) when the
+    # error opposes it, instead of being held
+    unwinds: bool = False
+
+
+BODY_TUNING = {
+    # slow on a flight (0.35-0.45 m/s, integral near -0.35 m), held, it ran away to 1-2.5 m/s on the level
+    # beyond and fell (stairs down, seeds 0-29: 20 -> 29 of 30 unwinding; its five walking cells 122 -> 133 of
+    # 150).  b2d-7link's CG speed crosses the band within its steps: unwinding there lost the correction it
+    # needs downhill (stairs down, seeds 0-19: 18 -> 14 of 20)
+    "b2d-3link": BodyTuning(unwinds=True),
+    # on point feet, with no ankle to brake, it ran down a flight at 0.6-0.8 m/s with the brake gain 0.1 and
+    # still too fast in 2 of 10 seeds riding 0.75 of the ramp (0 of 10 on the whole ramp; b2d-7link, braking
+    # with its feet, arrived too fast in 3 of 10 on the whole ramp)
+    "b2d-5link": BodyTuning(brake_gain=0.2, stairs_yield=1.0),
+}
 
 
 def tracking(kind: str, reference, value: float, rate: float) -> float:
@@ -232,9 +245,7 @@ class WalkingReference:
         self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
         self._integration_band = INTEGRATION_FROUDE * math.sqrt(GRAVITY * self.leg_length)
         self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
-        self._brake_gain = BRAKE_GAIN.get(params.key, K_SPEED)
-        self._unwinds = params.key in UNWINDING
-        self.stairs_yield = BODY_STAIRS_YIELD.get(params.key, STAIRS_YIELD)
+        self.tuning = BODY_TUNING.get(params.key, BodyTuning())
         self._time = 0.0
         self._phase = Phase()
 
@@ -359,10 +370,10 @@ class WalkingReference:
         # integrating only near the command: no wind-up while starting
         error, band = speed - target, max(0.5 * target, self._integration_band)
         if abs(error) >= band:  # outside the band: held, or on an unwinding body run back at the band's rate
-            error = math.copysign(band, error) if self._unwinds and phase.speed_error_integral * error < 0 else 0.0
+            error = math.copysign(band, error) if self.tuning.unwinds and phase.speed_error_integral * error < 0 else 0.0
         phase.speed_error_integral = float(np.clip(phase.speed_error_integral + error * self.dt,
                                                    -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
-        gain = self._brake_gain if speed > target else K_SPEED
+        gain = self.tuning.brake_gain if speed > target else K_SPEED
         reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + gain * (speed - target)
                  + K_SPEED_INTEGRAL * phase.speed_error_integral)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
@@ -449,10 +460,10 @@ class WalkingReference:
         gradient = flight.rise / flight.run
         top, bottom = flight.start - flight.run, flight.edges[-1]
         ramp = -gradient * (min(max(cg_x, top), bottom) - top)
-        sink = self.stairs_yield * (ramp - flight.height(foot_x))
+        sink = self.tuning.stairs_yield * (ramp - flight.height(foot_x))
         if sink >= 0.0:
             return 0.0, 0.0
-        return sink, (-self.stairs_yield * gradient * speed if top < cg_x < bottom else 0.0)
+        return sink, (-self.tuning.stairs_yield * gradient * speed if top < cg_x < bottom else 0.0)
 
     def _servo(self, kind: str, link: str, frames, reference):
         """Goal for ``link``'s absolute angle tracking ``reference`` = (angle, rate, acceleration)."""

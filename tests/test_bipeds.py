@@ -127,7 +127,7 @@ def test_walker_reads_the_slope_from_its_last_two_footholds():
 
 def test_walker_stance_leg_yields_downhill_only():
     """Downhill the stance leg sinks by the gradient times the CG's travel since touchdown; down
-    stairs a knee's hip rides its body's stairs_yield of the flight's ramp over the stance tread; never uphill,
+    stairs a knee's hip rides its body's tuning.stairs_yield of the flight's ramp over the stance tread; never uphill,
     up stairs, or off the flight."""
     envs = {name: bipeds.make("b2d-5link", task, **kw) for name, task, kw in (
         ("slope", "incline", {"slope_deg": -5.0}), ("down", "stairs", {"direction": "down"}),
@@ -143,7 +143,7 @@ def test_walker_stance_leg_yields_downhill_only():
         down = walkers["down"]  # the default flight: 5 cm by 0.5 m treads from x = 0.6, so its ramp starts at 0.1
         ramp, tread = -0.1 * (1.2 - 0.1), -0.05  # CG at 1.2 m, the stance foot at 1.0 m on the first tread down
         assert down._stairs_sink(1.2, 0.5, 1.0, True) == pytest.approx(
-            (down.stairs_yield * (ramp - tread), -down.stairs_yield * 0.1 * 0.5))
+            (down.tuning.stairs_yield * (ramp - tread), -down.tuning.stairs_yield * 0.1 * 0.5))
         assert down._stairs_sink(1.2, 0.5, 1.0, False) == (0.0, 0.0)  # an extension does not
         assert down._stairs_sink(0.0, 0.5, 0.0, True) == (0.0, 0.0)  # before the flight
         assert down._stairs_sink(3.0, 0.5, 2.9, True) == (0.0, 0.0)  # on the level past it
@@ -238,7 +238,7 @@ def test_reference_descends_stairs(body):
 def test_b2d_3link_walks_on_past_the_flight_without_running_away():
     """Slow on the flight, b2d-3link's speed integral sat near -0.35 m; held outside the integration band,
     it drove the body to 1-2.5 m/s on the level beyond and it fell (seeds 11 and 12 of these; 3 of 5).
-    It now unwinds there (UNWINDING); the episode runs on to its 12 s limit after the CG arrives."""
+    It now unwinds there (BODY_TUNING); the episode runs on to its 12 s limit after the CG arrives."""
     runs = [run_reference("b2d-3link", "stairs", seed=seed, direction="down")[0] for seed in range(10, 15)]
     assert sum(metrics.is_success and not metrics.fell for metrics in runs) >= 4
 
