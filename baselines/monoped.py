@@ -143,9 +143,9 @@ class MonopedReference:
     def _land(self, q, qd, elapsed: float) -> np.ndarray:
         """Flight: servo the joints to the touchdown pose of 5.6.2, stiffened so that they settle
         within a short flight (``elapsed`` s airborne so far, plus the time to touchdown)."""
-        targets = self.touchdown_pose(q, qd)
-        frames = self.kin.frames(q, qd)
         remaining = self.time_to_touchdown(q, qd)
+        targets = self.touchdown_pose(q, qd, remaining)
+        frames = self.kin.frames(q, qd)
         stiffer = damper = 1.0
         if elapsed + remaining < SETTLE / FLIGHT_FREQUENCY:  # too short a flight to settle in: settle by touchdown
             frequency = min(max(FLIGHT_FREQUENCY, SETTLE / max(remaining, 1e-3)), MAX_FLIGHT_FREQUENCY)
@@ -168,7 +168,7 @@ class MonopedReference:
         fall = max(self.kin.point(self.kin.frames(q, qd), self.pin_link, self.pin_along)[1], 0.0)
         return (cg_velocity[1] + math.sqrt(cg_velocity[1] ** 2 + 2 * GRAVITY * fall)) / GRAVITY
 
-    def touchdown_pose(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    def touchdown_pose(self, q: np.ndarray, qd: np.ndarray, t_touchdown: float) -> np.ndarray:
         """Joint vector to land in: hip (and knee) angles that put the foot
         ``l_cg sin(theta)`` ahead of the CG at touchdown (eqs 5.7-5.19) with
         the body link near upright and the knee near straight (the weights
@@ -177,7 +177,7 @@ class MonopedReference:
         The body link cannot be held in flight: it turns so as to keep the
         angular momentum about the CG, so its pitch at touchdown is predicted
         from the momentum row (first order in the joint motion, plus the drift
-        of the present momentum until touchdown).
+        of the present momentum over ``t_touchdown``, :meth:`time_to_touchdown`).
         """
         frames = self.kin.frames(q, qd)
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
@@ -185,7 +185,6 @@ class MonopedReference:
         l_cg = math.hypot(cg[0] - foot[0], cg[1] - foot[1])
         theta = touchdown_angle(max(cg[1], 1e-3), cg_velocity[0], cg_velocity[1], l_cg)  # level ground at z = 0
         offset = l_cg * math.sin(theta)
-        t_touchdown = self.time_to_touchdown(q, qd)
         momentum = self.kin.angular_momentum_row(q)
         pitch, hip = self.joint_names.index("root_pitch"), self.joint_names.index("hip")
         drift = momentum @ qd / momentum[pitch] * t_touchdown

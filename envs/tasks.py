@@ -131,11 +131,8 @@ class Task:
         """
         body.set_state(q, qd)
         clearances = body.pad_clearances(terrain.height)
-        lowest = clearances.min()
-        bearing = np.count_nonzero(clearances < lowest + BEARING_TOLERANCE)
-        q = q.copy()
-        q[1] -= lowest + body.total_mass * GRAVITY / (PAD_STIFFNESS * bearing)
-        return q, qd
+        bearing = np.count_nonzero(clearances < clearances.min() + BEARING_TOLERANCE)
+        return Task._place(body, terrain, q, qd, -body.total_mass * GRAVITY / (PAD_STIFFNESS * bearing))
 
 
 def level_extensions(params) -> dict[str, float]:
