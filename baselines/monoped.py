@@ -23,12 +23,15 @@ from bipeds.urdf.parameters import GRAVITY, BodyParameters
 
 FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos (in a long flight)
 FLIGHT_DAMPING = 0.8  # damping ratio of the flight-phase PD servos
-# A flight shorter than SETTLE / FLIGHT_FREQUENCY (0.8 s) is too short for those servos to settle in: they
-# are stiffened, critically damped, to natural frequency SETTLE / (time to touchdown), up to
-# MAX_FLIGHT_FREQUENCY (half the 120 Hz control rate), so the leg arrives at rest.  At 15 rad/s a drop of
-# 0.15-0.25 s landed the foot still swinging at 0.6-1.2 m/s past the CG, and the ground's friction flung the
-# body.  Random drops, seeds 0-39: m2d-3link 23 -> 37, b2d-5link (its virtual leg) 18 -> 30, b2d-3link
-# 35 -> 39, m2d-4link 37 -> 40, m2d-2link 39 -> 40; the monopeds' thesis drops (flights of 1.1 s) are unchanged
+# A flight shorter than SETTLE / FLIGHT_FREQUENCY (0.8 s) is too short for those servos to settle in: the
+# joints are brought to rest on the touchdown pose by then, critically damped at SETTLE / (time to
+# touchdown), up to MAX_FLIGHT_FREQUENCY (half the 120 Hz control rate), in sampled time and decoupled
+# through the mass matrix (``_settling_torques``).  At 15 rad/s a drop of 0.15-0.25 s landed the foot still
+# swinging at 0.6-1.2 m/s past the CG, and the ground's friction flung the body (random drops, seeds 0-39:
+# m2d-3link 23 -> 37, b2d-5link's virtual leg 18 -> 30); per-joint gains designed in continuous time then
+# overshot, landing m2d-3link's foot 2.5 cm past the placement point in a 0.17 s flight (seeds 0-39:
+# m2d-3link 37 -> 40, b2d-5link 36 -> 38; from 2 m/s sideways, 0.3 m up, m2d-3link and b2d-5link 0 -> 8 of
+# 8).  The monopeds' thesis drops (flights of 1.1 s) keep the long-flight servos
 SETTLE = 12.0
 MAX_FLIGHT_FREQUENCY = 60.0  # rad/s
 # the touchdown pose trades, in least squares: missing the 5.6.2 foot position
@@ -72,7 +75,8 @@ class MonopedReference:
         self._joint_child = {s.joint: s.name for s in params.segments if s.joint}
         self._knee_joints = [self.joint_names.index(s.joint) for s in params.segments
                                  if s.kind == "revolute" and s.joint not in (None, "hip") and s.name not in self.foot_links]
-        self._servo_gains = {j: self._pd_gains(j) for j in self.torque_joint_names}
+        self._kp, self._kd = np.array([self._pd_gains(j) for j in self.torque_joint_names]).T
+        self._torque_columns = [self.joint_names.index(j) for j in self.torque_joint_names]
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
         self.dt = dt
         self._state = None
@@ -141,26 +145,35 @@ class MonopedReference:
         return torques
 
     def _land(self, q, qd, elapsed: float) -> np.ndarray:
-        """Flight: servo the joints to the touchdown pose of 5.6.2, stiffened so that they settle
-        within a short flight (``elapsed`` s airborne so far, plus the time to touchdown)."""
+        """Flight: servo the joints to the touchdown pose of 5.6.2; in a flight too short for the
+        servos to settle in (``elapsed`` s airborne so far, plus the time to touchdown) they settle by
+        touchdown instead (:meth:`_settling_torques`)."""
         remaining = self.time_to_touchdown(q, qd)
         targets = self.touchdown_pose(q, qd, remaining)
         frames = self.kin.frames(q, qd)
-        stiffer = damper = 1.0
-        if elapsed + remaining < SETTLE / FLIGHT_FREQUENCY:  # too short a flight to settle in: settle by touchdown
-            frequency = min(max(FLIGHT_FREQUENCY, SETTLE / max(remaining, 1e-3)), MAX_FLIGHT_FREQUENCY)
-            stiffer, damper = (frequency / FLIGHT_FREQUENCY) ** 2, frequency / (FLIGHT_FREQUENCY * FLIGHT_DAMPING)
-        torques = np.zeros(len(self.torque_joint_names))
+        errors, rates = np.zeros(len(self.torque_joint_names)), np.zeros(len(self.torque_joint_names))
         for k, joint in enumerate(self.torque_joint_names):
             child = self._joint_child[joint]
             if child in self.foot_links:  # keep the foot level: servo its absolute angle
-                angle, rate, goal = frames[child][2], frames[child][5], 0.0
+                errors[k], rates[k] = -frames[child][2], frames[child][5]
             else:
                 column = self.joint_names.index(joint)
-                angle, rate, goal = q[column], qd[column], targets[column]
-            kp, kd = self._servo_gains[joint]
-            torques[k] = stiffer * kp * (goal - angle) - damper * kd * rate
-        return torques
+                errors[k], rates[k] = targets[column] - q[column], qd[column]
+        if elapsed + remaining >= SETTLE / FLIGHT_FREQUENCY:
+            return self._kp * errors - self._kd * rates
+        frequency = min(max(FLIGHT_FREQUENCY, SETTLE / max(remaining, 1e-3)), MAX_FLIGHT_FREQUENCY)
+        return self._settling_torques(q, errors, rates, frequency)
+
+    def _settling_torques(self, q, errors: np.ndarray, rates: np.ndarray, frequency: float) -> np.ndarray:
+        """Torques that bring the joints to rest on their goals, critically damped at ``frequency`` in
+        sampled time: each joint's desired acceleration puts both poles of a double integrator, held over
+        the control period dt, at z = exp(-frequency dt) (the continuous design rings where frequency dt
+        nears 0.5), and the free body's inverse mass matrix turns them into torques, so that the joints do
+        not throw each other past their goals."""
+        pole, dt = math.exp(-frequency * self.dt), self.dt
+        accelerations = (1.0 - pole) ** 2 / dt**2 * errors - (1.0 - pole) * (3.0 + pole) / (2.0 * dt) * rates
+        columns = self._torque_columns
+        return np.linalg.solve(np.linalg.inv(self.kin.mass_matrix(q))[np.ix_(columns, columns)], accelerations)
 
     def time_to_touchdown(self, q: np.ndarray, qd: np.ndarray) -> float:
         """Seconds until the pin point, falling with the CG's vertical velocity, meets level ground at z = 0."""
@@ -172,19 +185,17 @@ class MonopedReference:
         """Joint vector to land in: hip (and knee) angles that put the foot
         ``l_cg sin(theta)`` ahead of the CG at touchdown (eqs 5.7-5.19) with
         the body link near upright and the knee near straight (the weights
-        above, solved by Gauss-Newton).
+        above, solved by Gauss-Newton).  ``l_cg`` is the virtual leg of the
+        touchdown pose itself (5.16-5.19); taken from the pose of the moment,
+        the goal moved by up to 0.3 rad of hip as the leg swung towards it.
 
         The body link cannot be held in flight: it turns so as to keep the
         angular momentum about the CG, so its pitch at touchdown is predicted
         from the momentum row (first order in the joint motion, plus the drift
         of the present momentum over ``t_touchdown``, :meth:`time_to_touchdown`).
         """
-        frames = self.kin.frames(q, qd)
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
-        foot = self.kin.point(frames, self.pin_link, self.pin_along)
-        l_cg = math.hypot(cg[0] - foot[0], cg[1] - foot[1])
-        theta = touchdown_angle(max(cg[1], 1e-3), cg_velocity[0], cg_velocity[1], l_cg)  # level ground at z = 0
-        offset = l_cg * math.sin(theta)
+        height = max(cg[1], 1e-3)  # above level ground at z = 0
         momentum = self.kin.angular_momentum_row(q)
         pitch, hip = self.joint_names.index("root_pitch"), self.joint_names.index("hip")
         drift = momentum @ qd / momentum[pitch] * t_touchdown
@@ -203,7 +214,10 @@ class MonopedReference:
         def residual(angles: np.ndarray) -> np.ndarray:
             target = pose(angles)
             cg_td, _ = self.kin.center_of_mass(target, np.zeros_like(target))
-            miss = self.kin.point(self.kin.frames(target), self.pin_link, self.pin_along)[0] - cg_td[0] - offset
+            foot = self.kin.point(self.kin.frames(target), self.pin_link, self.pin_along)
+            l_cg = math.hypot(cg_td[0] - foot[0], cg_td[1] - foot[1])  # the virtual leg of this pose
+            theta = touchdown_angle(height, cg_velocity[0], cg_velocity[1], l_cg)
+            miss = foot[0] - cg_td[0] - l_cg * math.sin(theta)
             return np.concatenate([[MISS_WEIGHT * miss, target[pitch]], KNEE_WEIGHT * angles[1:]])
 
         angles = np.concatenate([[q[hip]], np.zeros(len(knees))])
