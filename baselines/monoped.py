@@ -25,7 +25,7 @@ FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servo
 FLIGHT_DAMPING = 0.8  # damping ratio of the flight-phase PD servos
 # A flight shorter than SETTLE / FLIGHT_FREQUENCY (0.8 s) is too short for those servos to settle in: the
 # joints are brought to rest on the touchdown pose by then, critically damped at SETTLE / (time to
-# touchdown), up to MAX_FLIGHT_FREQUENCY (half the 120 Hz control rate), in sampled time and decoupled
+# touchdown), up to MAX_FLIGHT_FREQUENCY (frequency x dt = 0.5 at 120 Hz), in sampled time and decoupled
 # through the mass matrix (``_settling_torques``).  At 15 rad/s a drop of 0.15-0.25 s landed the foot still
 # swinging at 0.6-1.2 m/s past the CG, and the ground's friction flung the body (random drops, seeds 0-39:
 # m2d-3link 23 -> 37, b2d-5link's virtual leg 18 -> 30); per-joint gains designed in continuous time then
