@@ -46,6 +46,13 @@ AIRBORNE_TIME = 0.15  # s without pad contact before a landed body counts as air
 # Random drops, seeds 0-39: b2d-5link 30 -> 36, the others within a seed; at mu = 0.1 (seeds 0-3) m2d-2link,
 # m2d-4link and b2d-7link 0 -> 4 of 4, b2d-5link 0 -> 3
 TORQUE_SMOOTHING = 0.5
+# the most torque the balance LQR asks of any joint, in body weights x leg length (the torque vector scaled
+# down, its direction kept; about 120 N m on the monopeds, 160-180 on the bipeds' virtual legs): at a sliding
+# touchdown the LQR saturated the 250 N m joints in alternating kicks that threw the foot off low-friction
+# ground.  Random drops at mu = 0.1 (seeds 4-11): m2d-3link 0 -> 5 of 8, b2d-5link 6 -> 8; at mu = 0.2
+# m2d-3link 1 -> 7 of 8; at mu = 1 (seeds 0-39) and the thesis drops unchanged.  At 2 body weights x leg
+# length m2d-4link's Table 6.6 drop, landing pitched 0.9 rad, fell
+BALANCE_TORQUE_CAP = 4.0
 
 
 class MonopedReference:
@@ -67,6 +74,8 @@ class MonopedReference:
         self.torque_limits = np.asarray(torque_limits, dtype=float)
         self.n_actions = len(self.torque_joint_names) + sum(s.kind == "prismatic" for s in params.segments)
         self.gains = balance_gains(params, dt, weights)
+        leg_length = sum(s.length for s in params.segments if s.kind == "revolute" and s.angle != 0.0 and s.parent)
+        self._balance_cap = BALANCE_TORQUE_CAP * self.kin.total_mass * GRAVITY * leg_length
         model = self.gains.model
         self._input_rows = [self.torque_joint_names.index(j) for j in model.inputs]
         self._equilibrium = np.array([v for link in model.links for v in (model.equilibrium[link], 0.0)])
@@ -142,7 +151,7 @@ class MonopedReference:
         u = -self.gains.K @ (self.pendulum_state(q, qd) - self._equilibrium)
         torques = np.zeros(len(self.torque_joint_names))
         torques[self._input_rows] = u
-        return torques
+        return torques * min(1.0, self._balance_cap / max(float(np.abs(u).max(initial=0.0)), 1e-9))
 
     def _land(self, q, qd, elapsed: float) -> np.ndarray:
         """Flight: servo the joints to the touchdown pose of 5.6.2; in a flight too short for the

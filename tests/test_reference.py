@@ -113,6 +113,13 @@ def test_seeded_drops_balance_on_low_friction():
     assert sum(outcome("m2d-4link", "drop", seed=seed, mu=0.1).is_success for seed in range(4)) >= 3
 
 
+def test_knee_monoped_balances_seeded_drops_on_low_friction():
+    """At mu = 0.2 the knee monoped's LQR, saturating the 250 N m joints in alternating kicks as the foot slid
+    at touchdown, threw the foot off the ground: 0 of these 4 balanced before its torque was capped
+    (BALANCE_TORQUE_CAP)."""
+    assert sum(outcome("m2d-3link", "drop", seed=seed, mu=0.2).is_success for seed in range(4, 8)) >= 3
+
+
 def test_low_friction_fails_when_the_landing_is_offset():
     """... while recovering from a large contact offset needed far more friction: the thesis drop lands at
     2 m/s with the foot well ahead of the CG.  (The still drop's offset no longer shows it: since the balance
