@@ -50,8 +50,9 @@ TORQUE_SMOOTHING = 0.5
 # down, its direction kept; about 120 N m on the monopeds, 160-180 on the bipeds' virtual legs): at a sliding
 # touchdown the LQR saturated the 250 N m joints in alternating kicks that threw the foot off low-friction
 # ground.  Random drops at mu = 0.1 (seeds 4-11): m2d-3link 0 -> 5 of 8, b2d-5link 6 -> 8; at mu = 0.2
-# m2d-3link 1 -> 7 of 8; at mu = 1 (seeds 0-39) and the thesis drops unchanged.  At 2 body weights x leg
-# length m2d-4link's Table 6.6 drop, landing pitched 0.9 rad, fell
+# m2d-3link 1 -> 7 of 8; at mu = 1 (seeds 0-39) and the thesis drops unchanged; m2d-3link's 0.3 m drops at
+# 2 m/s sideways 8 -> 5 of 8.  At 2 body weights x leg length m2d-4link's Table 6.6 drop, landing pitched
+# 0.9 rad, fell
 BALANCE_TORQUE_CAP = 4.0
 
 

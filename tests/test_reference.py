@@ -93,7 +93,7 @@ def test_short_flight_lands_the_foot_on_the_placement_point_at_rest():
 
 def test_knee_monoped_lands_a_fast_sideways_drop():
     """Dropped 0.3 m moving 2 m/s sideways (a 0.25 s flight): 0 of 8 seeds balanced while the flight
-    servos, per joint, overshot the touchdown pose; decoupled, all 8 do."""
+    servos, per joint, overshot the touchdown pose; decoupled, 5 of 8 do (8 before the balance torque cap)."""
     fast = dict(vx_range=(2.0, 2.0), vz_range=(0.0, 0.0), drop_height=(0.3, 0.3), reset_noise_scale=0.02)
     assert all(outcome("m2d-3link", "drop", seed=seed, **fast).is_success for seed in range(2))
 
