@@ -75,8 +75,7 @@ class MonopedReference:
         self.torque_limits = np.asarray(torque_limits, dtype=float)
         self.n_actions = len(self.torque_joint_names) + sum(s.kind == "prismatic" for s in params.segments)
         self.gains = balance_gains(params, dt, weights)
-        leg_length = sum(s.length for s in params.segments if s.kind == "revolute" and s.angle != 0.0 and s.parent)
-        self._balance_cap = BALANCE_TORQUE_CAP * self.kin.total_mass * GRAVITY * leg_length
+        self._balance_cap = BALANCE_TORQUE_CAP * self.kin.total_mass * GRAVITY * params.leg_length
         model = self.gains.model
         self._input_rows = [self.torque_joint_names.index(j) for j in model.inputs]
         self._equilibrium = np.array([v for link in model.links for v in (model.equilibrium[link], 0.0)])
@@ -180,7 +179,8 @@ class MonopedReference:
         the control period dt, at z = exp(-frequency dt) (the continuous design rings where frequency dt
         nears 0.5), and the free body's inverse mass matrix turns them into torques, so that the joints do
         not throw each other past their goals."""
-        pole, dt = math.exp(-frequency * self.dt), self.dt
+        dt = self.dt
+        pole = math.exp(-frequency * dt)
         accelerations = (1.0 - pole) ** 2 / dt**2 * errors - (1.0 - pole) * (3.0 + pole) / (2.0 * dt) * rates
         columns = self._torque_columns
         return np.linalg.solve(np.linalg.inv(self.kin.mass_matrix(q))[np.ix_(columns, columns)], accelerations)

@@ -242,7 +242,7 @@ class WalkingReference:
         self._pad_rows = {side: [self.layout.pads.index(pad.name) for pad in pads]
                           for side, pads in self._pads.items()}
         self._legs = {side: self._leg(side) for side in params.legs}
-        self.leg_length = sum(s.length for s in params.segments if s.name.startswith("left_") and s.angle != 0.0)
+        self.leg_length = params.leg_length
         self._integration_band = INTEGRATION_FROUDE * math.sqrt(GRAVITY * self.leg_length)
         self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
         self.tuning = BODY_TUNING.get(params.key, BodyTuning())

@@ -83,6 +83,16 @@ def test_leg_length_is_hip_to_ground():
         env.close()
 
 
+@pytest.mark.parametrize("key, variant, length", [
+    ("m2d-2link", None, 1.0), ("m2d-3link", None, 1.0), ("m2d-4link", None, 1.0),  # Tables 6.1, 6.3, 6.5
+    ("b2d-3link", "balance", 1.2), ("b2d-3link", "walk", 0.5),  # Tables 6.7, 6.16: the left leg
+    ("b2d-5link", None, 1.0), ("b2d-7link", None, 1.0), ("bf2d-3link", None, 1.0)])  # 6.9, 6.11, 6.13
+def test_leg_length_sums_the_tables_hanging_links(key, variant, length):
+    from bipeds.urdf.parameters import body_parameters
+
+    assert body_parameters(key, variant).leg_length == pytest.approx(length)
+
+
 def test_changed_parameters_are_validated():
     body = BODIES["m2d-2link"]
     with pytest.raises(ValueError, match="link_masses"):

@@ -147,6 +147,14 @@ class BodyParameters:
         return sum(s.mass for s in self.segments)
 
     @property
+    def leg_length(self) -> float:
+        """Hip to ankle (or foot) of the leg, a biped's first: its rigid links that hang down (extensions at
+        zero stroke, feet lying along the ground, left out)."""
+        first = self.legs[0] + "_" if self.legs else ""
+        return sum(s.length for s in self.segments if s.parent and s.kind == "revolute" and s.angle != 0.0
+                   and s.name.startswith(first))
+
+    @property
     def actuated(self) -> tuple[Segment, ...]:
         """Segments whose joint is driven by the action, in action order."""
         return tuple(s for s in self.segments if s.joint is not None)
