@@ -206,6 +206,14 @@ def test_reference_walks_fast():
     assert sum(metrics.is_success for metrics in runs) >= 3
 
 
+def test_b2d_7link_keeps_within_the_tolerance_of_1_2_m_s_judged_over_6_m():
+    """The report's speed sweep judges 1.2 m/s over 6 m (5 s at the command): 16 of 16 seeds measured, at
+    about 0.93 m/s.  Over the 2 m it used to judge, ending while the walker still accelerated from
+    standing, 0 of 4."""
+    runs = [run_reference("b2d-7link", "walk", seed=seed, target_speed=1.2, distance=6.0)[0] for seed in range(2)]
+    assert all(metrics.is_success for metrics in runs)
+
+
 def test_reference_follows_a_speed_change():
     """0.5 then 0.8 m/s, each held within the walk task's tolerance (SPEED_TOLERANCE of the command)."""
     metrics, trajectory = run_reference("b2d-5link", "walk", target_speed=0.5, speed_change=(5.0, 0.8))

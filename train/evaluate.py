@@ -52,6 +52,7 @@ class EpisodeMetrics:
     distance: float  # m the centre of mass moved along x
     mean_speed: float  # m/s
     speed_error: float | None  # m/s from the task's commanded speed (walk-type tasks only)
+    walking_speed: float | None  # m/s: the mean speed the walk-type task judged (info["speed"])
     energy: float  # J: sum |torque * joint rate| dt
     cost_of_transport: float | None  # energy / (m g distance)
     peak_torque: float  # N m
@@ -109,6 +110,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
         final_posture_error=float(abs(info["link_angles"][0] - math.pi / 2)),
         distance=distance, mean_speed=distance / duration if duration else 0.0,
         speed_error=abs(float(last_walk["speed_error"])) if last_walk else None,
+        walking_speed=float(last_walk["speed"]) if last_walk else None,
         energy=energy,
         cost_of_transport=energy / (weight * abs(distance)) if abs(distance) > 0.05 else None,
         peak_torque=peak, reward=total,

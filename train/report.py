@@ -46,9 +46,22 @@ SWEEPS = {
 }
 
 
-# the walking reference: commanded speed and slope (bipeds)
+# a commanded speed is judged over the longer of SPEED_SWEEP_DISTANCE and SPEED_SWEEP_TIME of walking at it:
+# 2 m is what the slowest command (0.3 m/s) fits in its 12 s episode, and over 2 m the fast ones were judged
+# while still accelerating from standing (1.2 m/s: b2d-7link 0 of 4 over 2 m, 16 of 16 over 6 m)
+SPEED_SWEEP_DISTANCE = 2.0  # m
+SPEED_SWEEP_TIME = 5.0  # s
+
+
+def speed_sweep_walk(target_speed: float) -> dict:
+    """The walk task's kwargs that judge ``target_speed`` (see SPEED_SWEEP_TIME)."""
+    return {"distance": max(SPEED_SWEEP_DISTANCE, SPEED_SWEEP_TIME * target_speed)}
+
+
+# the walking reference: commanded speed and slope (bipeds); a cell's extra kwargs, or a function of its value
 WALK_SWEEPS = {
-    "target_speed m/s (walk, 2 m)": ("walk", "target_speed", (0.3, 0.5, 0.8, 1.0, 1.2), {"distance": 2.0}),
+    f"target_speed m/s (walk over max({SPEED_SWEEP_DISTANCE:g} m, {SPEED_SWEEP_TIME:g} s at the command); "
+    "in brackets the mean judged speed": ("walk", "target_speed", (0.3, 0.5, 0.8, 1.0, 1.2), speed_sweep_walk),
     "slope_deg (walk on the incline)": ("incline", "slope_deg", (-10.0, -5.0, -2.0, 2.0, 5.0, 8.0), {}),
 }
 
@@ -96,6 +109,12 @@ def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance}
 
 
+def sweep_speed(result: dict, key: str) -> str:
+    """`` (0.93)``: the mean judged speed in a commanded-speed cell; empty in other sweeps."""
+    speeds = [e["walking_speed"] for e in result["episodes"] if e.get("walking_speed") is not None]
+    return f" ({np.mean(speeds):.2f})" if key == "target_speed" and speeds else ""
+
+
 def _sweep_lines(seed: int) -> list[str]:
     """Success rates of the reference policy across friction, slope, landing and walking speed."""
     lines = ["## Limits: success over parameter sweeps", "",
@@ -108,10 +127,11 @@ def _sweep_lines(seed: int) -> list[str]:
                 continue  # a biped's incline is a walk: it has its own slope sweep
             cells = []
             for value in values:
-                kwargs = {**extra, key: (value, value) if key.endswith("_range") else value}
+                kwargs = {**(extra(value) if callable(extra) else extra),
+                          key: (value, value) if key.endswith("_range") else value}
                 result = evaluate(env_id(body, task), reference_policy, range(seed, seed + SWEEP_SEEDS), kwargs,
                                   progress=False)
-                cells.append(f"{result['success_rate']:.0%}")
+                cells.append(f"{result['success_rate']:.0%}" + sweep_speed(result, key))
             lines.append(f"| {body} | " + " | ".join(cells) + " |")
         lines.append("")
     return lines
