@@ -212,6 +212,8 @@ def test_b2d_7link_keeps_within_the_tolerance_of_1_2_m_s_judged_over_6_m():
     standing, 0 of 4."""
     runs = [run_reference("b2d-7link", "walk", seed=seed, target_speed=1.2, distance=6.0)[0] for seed in range(2)]
     assert all(metrics.is_success for metrics in runs)
+    # the judged mean speed the report's sweep prints, and its error from the command
+    assert all(metrics.speed_error == pytest.approx(abs(metrics.walking_speed - 1.2)) for metrics in runs)
 
 
 def test_reference_follows_a_speed_change():
