@@ -133,8 +133,9 @@ class Body:
                          for link, pad in zip(links, self.params.pads)])
 
     # -- readings ------------------------------------------------------------
-    def read(self, ground_id: int) -> Reading:
-        """Measure the body now (one call each for joints, links and contacts)."""
+    def read(self, ground_id: int, thesis_pads=None) -> Reading:
+        """Measure the body now (one call each for joints, links and contacts); the pad forces and
+        contacts come from ``thesis_pads`` (a :class:`~bipeds.envs.contact.ThesisPads`) when given."""
         states = self._joint_states(self.id, self.movable)
         q = np.array([s[0] for s in states])
         qd = np.array([s[1] for s in states])
@@ -161,6 +162,8 @@ class Body:
             f1, d1, f2, d2 = point[10], point[11], point[12], point[13]
             forces[row, 0] += f_n * normal[a] - f1 * d1[a] - f2 * d2[a]
             forces[row, 1] += f_n * normal[2] - f1 * d1[2] - f2 * d2[2]
+        if thesis_pads is not None:
+            forces, contact = thesis_pads.forces.copy(), thesis_pads.contact.copy()
         return Reading(
             q=q, qd=qd,
             link_angles=self._angle_offset + self._angle_map @ q,

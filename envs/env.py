@@ -15,6 +15,7 @@ from pybullet_utils import bullet_client
 
 from bipeds.envs import posture
 from bipeds.envs.body import Body
+from bipeds.envs.contact import CONTACT_MODELS, ThesisPads
 from bipeds.envs.registry import DEFAULT_VARIANTS, task_class
 from bipeds.envs.terrain import Terrain, checked_range
 from bipeds.urdf.generate import body_urdf, urdf_path
@@ -61,12 +62,16 @@ class BipedEnv(gym.Env):
     (ground force on each pad, (Fx, Fz) in N), ``pad_contact``, ``torques``
     (N m applied), ``slope_deg``, ``mu``.
 
+    **Contact** (``contact_model``): ``"pybullet"`` (default), PyBullet's own
+    contact made compliant at the pads; or ``"thesis"``, the thesis' anchored
+    spring-damper pads of 4.3 (:mod:`bipeds.envs.contact`).
+
     Keyword arguments: ``mu`` and ``slope_deg`` (numbers or ``(low, high)``
     ranges, see :class:`~bipeds.envs.terrain.Terrain`), ``scenario`` and the
     task's own parameters (:mod:`bipeds.envs.tasks`), ``link_masses`` /
     ``link_lengths`` (dicts overriding the thesis table; the URDF is
     regenerated), ``reward_weights``, ``terminate_when_fallen``,
-    ``physics_dt``, ``frame_skip``, ``render_mode`` (``"rgb_array"``: the
+    ``contact_model``, ``physics_dt``, ``frame_skip``, ``render_mode`` (``"rgb_array"``: the
     headless TinyRenderer; ``"human"``: the PyBullet GUI), ``width``, ``height``.
     """
 
@@ -74,13 +79,16 @@ class BipedEnv(gym.Env):
 
     def __init__(self, body: str = "m2d-2link", task: str = "drop", *, variant: str | None = None,
                  render_mode: str | None = None,
-                 mu=1.0, slope_deg=None, physics_dt: float = 1.0 / 240.0, frame_skip: int = 2,
+                 mu=1.0, slope_deg=None, contact_model: str = "pybullet",
+                 physics_dt: float = 1.0 / 240.0, frame_skip: int = 2,
                  link_masses: dict | None = None, link_lengths: dict | None = None,
                  terminate_when_fallen: bool = True, reward_weights: dict | None = None,
                  width: int = 320, height: int = 240, **task_kwargs):
         task_type = task_class(body, task)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
+        if contact_model not in CONTACT_MODELS:
+            raise ValueError(f"contact_model must be one of {CONTACT_MODELS}, got {contact_model!r}")
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
             raise ValueError(f"frame_skip must be an integer in [1, 100], got {frame_skip!r}")
         physics_dt = checked_range("physics_dt", physics_dt, 1e-4, 0.02)[0]
@@ -111,6 +119,8 @@ class BipedEnv(gym.Env):
                                   linearDamping=0.0, angularDamping=0.0)
         for link in self.body.pad_links:
             client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
+        self.contact_model = contact_model
+        self._pads = ThesisPads(client, self.body, self.terrain, self.ground, physics_dt) if contact_model == "thesis" else None
         self._saved = client.saveState()
 
         n_act = len(self.body.torque_joints) + len(self.body.servo_joints)
@@ -167,10 +177,13 @@ class BipedEnv(gym.Env):
         q, qd = self.task.initial_state(self.body, self.terrain, self.np_random)
         self.body.set_state(q, qd)
         self._client.performCollisionDetection()
+        if self._pads is not None:
+            self._pads.reset()
+            self._pads.measure()
         self.time = 0.0
         self._balanced_steps = 0
         self._torques[:] = 0.0
-        self._reading = self.body.read(self.ground)
+        self._reading = self.body.read(self.ground, self._pads)
         state = posture.assess(self._reading, self.task.body_goal)
         self._count_balanced(state)
         self.task.start(self._reading)
@@ -196,9 +209,11 @@ class BipedEnv(gym.Env):
                 pitch = float(self._reading.q[2])
                 self._client.applyExternalForce(body.id, self._torso, [push * math.cos(pitch), 0.0,
                                                 -push * math.sin(pitch)], [0.0, 0.0, 0.0], p.LINK_FRAME)
+            if self._pads is not None:
+                self._pads.apply(torques)
             self._step_simulation()
         self.time += self.dt
-        reading = self._reading = body.read(self.ground)
+        reading = self._reading = body.read(self.ground, self._pads)
 
         if not (np.abs(reading.qd).max() <= MAX_RATE and np.isfinite(reading.q).all()):  # NaN fails both
             reason = "physics blow-up: non-finite or runaway joint state"

@@ -65,6 +65,14 @@ class Stairs:
         k = min(max(math.floor((x - self.start) / self.run) + 1, 0), self.steps)
         return self.sign * self.rise * k
 
+    def profile(self, length: float) -> np.ndarray:
+        """The surface as a polyline of (x, z) corners, level ground ``length`` m either side."""
+        corners = [(self.start - length, 0.0)]
+        for k, edge in enumerate(self.edges):
+            corners += [(edge, self.sign * self.rise * k), (edge, self.sign * self.rise * (k + 1))]
+        corners.append((self.end + length, self.sign * self.rise * self.steps))
+        return np.array(corners)
+
 
 class Terrain:
     """Flat ground (``slope_deg=0``) or an incline rising along +x.
@@ -87,6 +95,7 @@ class Terrain:
         self.mu = self.mu_range[0]
         self.id = None
         self._client = None
+        self._profile = None
 
     def build(self, client) -> int:
         """Create the ground body in ``client`` (once) and return its id."""
@@ -160,3 +169,25 @@ class Terrain:
     def normal(self, x: float) -> tuple[float, float]:
         """Unit ground normal (nx, nz) under ``x``."""
         return -math.sin(self.slope), math.cos(self.slope)
+
+    def penetration(self, centre: np.ndarray, radius: float) -> tuple[float, np.ndarray]:
+        """How deep a disc of ``radius`` at ``centre`` (x, z) reaches into the ground, and the unit
+        normal along which the ground pushes it out (negative depth: clear of the ground)."""
+        if self.stairs is None:  # the incline's surface passes through the origin
+            normal = np.array(self.normal(0.0))
+            return radius - float(centre @ normal), normal
+        if self._profile is None:
+            self._profile = self.stairs.profile(HALF_LENGTH)
+        start, end = self._profile[:-1], self._profile[1:]
+        along = end - start
+        share = np.clip(((centre - start) * along).sum(axis=1) / (along * along).sum(axis=1), 0.0, 1.0)
+        offsets = centre - (start + share[:, None] * along)
+        distances = np.hypot(offsets[:, 0], offsets[:, 1])
+        nearest = int(np.argmin(distances))
+        distance = float(distances[nearest])
+        if distance < 1e-9:
+            return radius, np.array([0.0, 1.0])
+        outward = offsets[nearest] / distance
+        if centre[1] < self.stairs.height(float(centre[0])):  # inside a step: push out the nearest way
+            return radius + distance, -outward
+        return radius - distance, outward

@@ -41,6 +41,7 @@ EXTENSION_FORCE = 2000.0  # N, force limit of the extension servo
 EXTENSION_MASS = 0.05  # kg, the extension's foot: sits at the pinned point, so it leaves the balance model unchanged
 PAD_STIFFNESS = 5000.0  # N/m, pad contact stiffness (6 mm static deflection for 3 kg)
 PAD_DAMPING = 300.0  # N s/m, pad contact damping
+PAD_INTEGRAL_GAIN = 25000.0  # N/(m s), the thesis pad's integral term (4.3): its error gone in ~0.2 s
 ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
 
 UP = math.pi / 2

@@ -1,0 +1,185 @@
+"""The thesis' ground model (4.3, Fig 4.31): spring-damper foot pads anchored where they land.
+
+``contact_model="thesis"`` replaces PyBullet's contact at the pads (the other
+links still collide, so falls are seen as before).  Each pad carries one
+element normal to the surface and one along it.  At touchdown the tangential
+element attaches to the surface; both then act like a PID controller on the
+pad's displacement from where it touched (4.3: "error terms are continually
+summed up between the current position and the initial contact position"):
+
+    F_n = max(0, k d + c d' + k_i int d dt)        d: penetration of the pad
+    F_t = -(k s + c s' + k_i int s dt)             s: slip since touchdown
+
+with ``k = PAD_STIFFNESS``, ``c = PAD_DAMPING`` (the values PyBullet's own
+compliant contact uses, so the two models agree on a standing body) and
+``k_i = PAD_INTEGRAL_GAIN``; the thesis gives no numbers.  The touchdown point
+is held until ``|F_t|`` would exceed ``mu F_n``: the pad then slides, the
+tangential force stays on the friction limit, and a new holding point is
+taken where the pad stops (4.3, 6.2.5).  The slip ``s`` is integrated from the
+contact point's velocity, so a pad that rolls without slipping stays anchored.
+
+The stiff elements act on light links (a 0.2 kg foot), so they are
+integrated implicitly in the pads' own directions, as stiff contact solvers
+do: the spring and damper forces are those at the end of the physics step,
+solved through the body's mass matrix and the pads' Jacobians (the leg
+extensions' position servos held rigid).  At the default step of 1/240 s
+the thesis' short explicit steps (4.3: "requires a smaller time step") are
+not needed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+
+from bipeds.urdf.parameters import PAD_DAMPING, PAD_INTEGRAL_GAIN, PAD_STIFFNESS
+
+CONTACT_MODELS = ("pybullet", "thesis")
+
+
+class ThesisPads:
+    """The pads of one body on one terrain, stepped with the physics."""
+
+    def __init__(self, client, body, terrain, ground_id: int, physics_dt: float):
+        self.client, self.body, self.terrain, self.dt = client, body, terrain, physics_dt
+        self.links = list(body.pad_links)
+        self.radii = [pad.radius for pad in body.params.pads]
+        self.axis = body.plane_axis
+        for link in self.links:  # the pads leave PyBullet's contact to this model
+            for ground_link in range(-1, client.getNumJoints(ground_id)):
+                client.setCollisionFilterPair(body.id, ground_id, link, ground_link, 0)
+        servoed = set(body.servo_joints)
+        self._free = np.array([k for k, joint in enumerate(body.movable) if joint not in servoed])
+        self._torque_columns = [body.movable.index(joint) for joint in body.torque_joints]
+        n = len(self.links)
+        self.forces = np.zeros((n, 2))
+        self.contact = np.zeros(n, dtype=bool)
+        self._slip = np.zeros(n)
+        self._slip_integral = np.zeros(n)
+
+    def reset(self) -> None:
+        """Lift every pad off: no anchor, no accumulated error."""
+        for array in (self.forces, self._slip, self._slip_integral):
+            array[...] = 0.0
+        self.contact[:] = False
+
+    def apply(self, torques) -> None:
+        """Compute each pad's ground force for the coming physics step, in which the joints apply
+        ``torques`` (``Body.torque_joints`` order), and apply it."""
+        a = self.axis
+        for k, point in self._update(self.dt, torques):
+            force = [0.0, 0.0, self.forces[k, 1]]
+            force[a] = self.forces[k, 0]
+            self.client.applyExternalForce(self.body.id, self.links[k], force, point, p.WORLD_FRAME)
+
+    def measure(self) -> None:
+        """Refresh ``forces`` and ``contact`` for the body as it is now, accumulating nothing."""
+        self._update(0.0, None)
+
+    def _update(self, dt: float, torques) -> list[tuple[int, list]]:
+        """Each pad's force (into ``forces``); returns (pad, world point) for the pads that carry one."""
+        client, body, a = self.client, self.body, self.axis
+        states = client.getLinkStates(body.id, self.links, computeLinkVelocity=1)
+        touching = []
+        for k, state in enumerate(states):
+            centre = np.array([state[0][a], state[0][2]])
+            if a == 0:
+                depth, normal = self.terrain.penetration(centre, self.radii[k])
+            else:  # a frontal body: the ground is level across its plane
+                depth, normal = self.radii[k] - centre[1] + self.terrain.height(state[0][0]), np.array([0.0, 1.0])
+            if depth > 0.0:
+                touching.append((k, depth, normal, state))
+            else:
+                self._lift(k)
+        self.contact[:] = False
+        if not touching:
+            return []
+        # the pads' contact points and their Jacobian rows (normal, then tangent, per pad)
+        joints = client.getJointStates(body.id, body.movable)
+        q = [s[0] for s in joints]
+        qd = np.array([s[1] for s in joints])
+        zeros = [0.0] * len(q)
+        rows, points = [], []
+        for k, depth, normal, state in touching:
+            lever = [0.0, 0.0, -self.radii[k] * normal[1]]
+            lever[a] = -self.radii[k] * normal[0]
+            rotation = np.array(client.getMatrixFromQuaternion(state[1])).reshape(3, 3)
+            linear, _ = client.calculateJacobian(body.id, self.links[k], list(rotation.T @ lever), q, zeros, zeros)
+            in_plane = np.array(linear)[[a, 2]]
+            rows += [normal @ in_plane, np.array([normal[1], -normal[0]]) @ in_plane]
+            point = list(state[0])
+            point[a] += lever[a]
+            point[2] += lever[2]
+            points.append(point)
+        jacobian = np.array(rows)
+        rates = jacobian @ qd  # (normal, tangential) velocity of each contact point
+        # f = -(k e + c e' + k_i int e), e = (-depth, slip) per pad
+        drive = np.ravel([(-PAD_STIFFNESS * depth, PAD_STIFFNESS * self._slip[k] + PAD_INTEGRAL_GAIN * self._slip_integral[k])
+                          for k, depth, *_ in touching]) + PAD_DAMPING * rates
+        coupling = np.zeros((len(rows), len(rows)))
+        if dt > 0.0:
+            # the elements' forces at the step's end, when the contact points move at
+            # rates + dt J M^-1 (tau - h + J^T f):  (1 + dt (c + k dt) J M^-1 J^T) f = -drive
+            free = self._free
+            mass = np.array(client.calculateMassMatrix(body.id, q))[np.ix_(free, free)]
+            generalised = -np.array(client.calculateInverseDynamics(body.id, q, list(qd), zeros))
+            generalised[self._torque_columns] += torques
+            reduced = jacobian[:, free]
+            response = np.linalg.solve(mass, np.column_stack([reduced.T, generalised[free]]))
+            gain = dt * (PAD_DAMPING + PAD_STIFFNESS * dt)
+            coupling = gain * (reduced @ response[:, :-1])
+            drive = drive + PAD_STIFFNESS * dt * rates + gain * (reduced @ response[:, -1])
+        forces, sliding = self._solve(np.eye(len(rows)) + coupling, -drive)
+        carried = []
+        for j, (k, depth, normal, state) in enumerate(touching):
+            f_n, f_t = forces[2 * j], forces[2 * j + 1]
+            if f_n <= 0.0:  # touching, but carrying nothing: not anchored
+                self._lift(k)
+                continue
+            slip_rate = rates[2 * j + 1]
+            if sliding[j]:  # re-anchor where the spring agrees with the friction force
+                self._slip_integral[k] = 0.0
+                self._slip[k] = -(f_t + PAD_DAMPING * slip_rate) / PAD_STIFFNESS
+            else:
+                self._slip[k] += slip_rate * dt
+                self._slip_integral[k] += self._slip[k] * dt
+            self.contact[k] = True
+            self.forces[k] = f_n * normal + f_t * np.array([normal[1], -normal[0]])
+            carried.append((k, points[j]))
+        return carried
+
+    def _solve(self, system: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Solve ``system f = target`` for (normal, tangential) pad forces, with no pad pulling and none
+        beyond its friction cone: a pad that would pull is taken off, one that would slip has its
+        tangential row replaced by ``f_t = +-mu f_n`` (each pad changes state at most twice)."""
+        n = len(target) // 2
+        on, sliding, sign = np.ones(n, dtype=bool), np.zeros(n, dtype=bool), np.zeros(n)
+        mu = self.terrain.mu
+        while True:
+            matrix, rhs = system.copy(), target.copy()
+            for j in range(n):
+                if not on[j]:
+                    matrix[2 * j:2 * j + 2] = 0.0
+                    matrix[2 * j, 2 * j] = matrix[2 * j + 1, 2 * j + 1] = 1.0
+                    rhs[2 * j:2 * j + 2] = 0.0
+                elif sliding[j]:
+                    matrix[2 * j + 1] = 0.0
+                    matrix[2 * j + 1, 2 * j + 1], matrix[2 * j + 1, 2 * j] = 1.0, -sign[j] * mu
+                    rhs[2 * j + 1] = 0.0
+            forces = np.linalg.solve(matrix, rhs)
+            normal, tangential = forces[0::2], forces[1::2]
+            pulling = on & (normal <= 0.0)
+            if pulling.any():
+                on &= ~pulling
+                continue
+            slipping = on & ~sliding & (np.abs(tangential) > mu * normal)
+            if not slipping.any():
+                return forces, sliding
+            sliding |= slipping
+            sign[slipping] = np.sign(tangential[slipping])
+
+    def _lift(self, k: int) -> None:
+        self.forces[k] = 0.0
+        self._slip[k] = self._slip_integral[k] = 0.0
