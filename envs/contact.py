@@ -3,11 +3,11 @@
 ``contact_model="thesis"`` replaces PyBullet's contact at the pads (the other
 links still collide, so falls are seen as before).  Each pad carries one
 element normal to the surface and one along it.  At touchdown the tangential
-element attaches to the surface; both then act like a PID controller on the
-pad's displacement from where it touched (4.3: "error terms are continually
-summed up between the current position and the initial contact position"):
+element attaches to the surface and, like the integral term of a PID
+controller (4.3: "error terms are continually summed up between the current
+position and the initial contact position"), holds the touchdown point:
 
-    F_n = max(0, k d + c d' + k_i int d dt)        d: penetration of the pad
+    F_n = max(0, k d + c d')                       d: penetration of the pad
     F_t = -(k s + c s' + k_i int s dt)             s: slip since touchdown
 
 with ``k = PAD_STIFFNESS``, ``c = PAD_DAMPING`` (the values PyBullet's own
@@ -19,12 +19,12 @@ taken where the pad stops (4.3, 6.2.5).  The slip ``s`` is integrated from the
 contact point's velocity, so a pad that rolls without slipping stays anchored.
 
 The stiff elements act on light links (a 0.2 kg foot), so they are
-integrated implicitly in the pads' own directions, as stiff contact solvers
-do: the spring and damper forces are those at the end of the physics step,
-solved through the body's mass matrix and the pads' Jacobians (the leg
-extensions' position servos held rigid).  At the default step of 1/240 s
-the thesis' short explicit steps (4.3: "requires a smaller time step") are
-not needed.
+integrated implicitly, as stiff contact solvers do: the forces are those of
+the elements at the end of the physics step, solved through the body's mass
+matrix, the joint torques and the pads' Jacobians (the leg extensions'
+position servos held rigid), with no pad pulling and none outside its
+friction cone.  Explicit forces needed steps of 1/4800 s on the feet (the
+thesis' "smaller time step", 4.3); this runs at the default 1/240 s.
 """
 
 from __future__ import annotations
@@ -131,7 +131,7 @@ class ThesisPads:
             gain = dt * (PAD_DAMPING + PAD_STIFFNESS * dt)
             coupling = gain * (reduced @ response[:, :-1])
             drive = drive + PAD_STIFFNESS * dt * rates + gain * (reduced @ response[:, -1])
-        forces, sliding = self._solve(np.eye(len(rows)) + coupling, -drive)
+        forces, sliding = self._solve(np.eye(len(rows)) + coupling, -drive, rates[1::2])
         carried = []
         for j, (k, depth, normal, state) in enumerate(touching):
             f_n, f_t = forces[2 * j], forces[2 * j + 1]
@@ -150,14 +150,15 @@ class ThesisPads:
             carried.append((k, points[j]))
         return carried
 
-    def _solve(self, system: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Solve ``system f = target`` for (normal, tangential) pad forces, with no pad pulling and none
-        beyond its friction cone: a pad that would pull is taken off, one that would slip has its
-        tangential row replaced by ``f_t = +-mu f_n`` (each pad changes state at most twice)."""
+    def _solve(self, system: np.ndarray, target: np.ndarray, slip_rates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Solve ``system f = target`` for (normal, tangential) pad forces with no pad pulling and none
+        outside its friction cone: a pad that would pull carries nothing, one that would slip has its
+        tangential row replaced by ``f_t = -mu f_n sign(slip rate)``, and a pad taken off that the others
+        would press down again is put back (a few passes of this active-set search)."""
         n = len(target) // 2
         on, sliding, sign = np.ones(n, dtype=bool), np.zeros(n, dtype=bool), np.zeros(n)
         mu = self.terrain.mu
-        while True:
+        for _ in range(3 * n + 1):
             matrix, rhs = system.copy(), target.copy()
             for j in range(n):
                 if not on[j]:
@@ -175,10 +176,18 @@ class ThesisPads:
                 on &= ~pulling
                 continue
             slipping = on & ~sliding & (np.abs(tangential) > mu * normal)
-            if not slipping.any():
-                return forces, sliding
-            sliding |= slipping
-            sign[slipping] = np.sign(tangential[slipping])
+            if slipping.any():
+                sliding |= slipping
+                moving = np.abs(slip_rates) > 1e-3  # friction opposes the slip; at rest, the pull
+                sign[slipping] = np.where(moving, -np.sign(slip_rates), np.sign(tangential))[slipping]
+                continue
+            # the normal force an off pad would carry, the others as they are
+            pressed = [j for j in np.flatnonzero(~on)
+                       if target[2 * j] - system[2 * j] @ forces > 0.0]
+            if not pressed:
+                break
+            on[pressed] = True
+        return forces, sliding
 
     def _lift(self, k: int) -> None:
         self.forces[k] = 0.0

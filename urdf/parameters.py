@@ -19,7 +19,10 @@ models, controllers):
 * the pads are compliant, as the thesis' spring-damper pads are (4.3):
   PyBullet's contact with stiffness ``PAD_STIFFNESS`` and damping
   ``PAD_DAMPING`` (rigid contact turns a landing into an instantaneous impulse
-  that jack-knifes the body before any controller can act);
+  that jack-knifes the body before any controller can act); the thesis' own
+  anchored pads (``contact_model="thesis"``, :mod:`bipeds.envs.contact`) use
+  the same stiffness and damping normal to the ground and along it, and
+  ``PAD_INTEGRAL_GAIN`` on the slip since touchdown;
 * the 2-link leg extension (4.2.2's kinematic extension) is a prismatic joint
   of travel ``EXTENSION_RANGE`` carrying a 50 g foot (the thesis' is massless;
   a lighter one makes the PyBullet position servo too soft to carry the body),
@@ -41,7 +44,7 @@ EXTENSION_FORCE = 2000.0  # N, force limit of the extension servo
 EXTENSION_MASS = 0.05  # kg, the extension's foot: sits at the pinned point, so it leaves the balance model unchanged
 PAD_STIFFNESS = 5000.0  # N/m, pad contact stiffness (6 mm static deflection for 3 kg)
 PAD_DAMPING = 300.0  # N s/m, pad contact damping
-PAD_INTEGRAL_GAIN = 25000.0  # N/(m s), the thesis pad's integral term (4.3): its error gone in ~0.2 s
+PAD_INTEGRAL_GAIN = 25000.0  # N/(m s), the thesis pad's integral on its slip (4.3): k / k_i = 0.2 s
 ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
 
 UP = math.pi / 2
