@@ -13,7 +13,9 @@ state can reach, and "minimal": a Gymnasium env doing only the raw loop's
 calls (no contacts, centre of mass, reward or info) / raw, the most any
 Python env can reach.  Walker2d-v5 is also stepped raw (``mj_step`` over its
 ``frame_skip``, one state read per step), so its own env / raw ratio stands
-beside the bipeds' ones.
+beside the bipeds' ones.  "thesis pads" is the env on the thesis' ground model
+(``contact_model="thesis"``, its pad forces solved in Python every physics
+step) and "pads/env" its rate over the default env's.
 """
 
 from __future__ import annotations
@@ -37,10 +39,10 @@ def held_extensions(body) -> dict:
                 velocityGains=[1.0] * n)
 
 
-def env_rate(env_id: str, steps: int, unwrapped: bool = False) -> tuple[float, list[int]]:
-    """Steps/s of the env (through ``gym.make``'s wrappers unless ``unwrapped``)
+def env_rate(env_id: str, steps: int, unwrapped: bool = False, **kwargs) -> tuple[float, list[int]]:
+    """Steps/s of the env made with ``kwargs`` (through ``gym.make``'s wrappers unless ``unwrapped``)
     and the step indices at which it reset."""
-    env = gym.make(env_id)
+    env = gym.make(env_id, **kwargs)
     target = env.unwrapped if unwrapped else env
     actions = np.random.default_rng(0).uniform(-0.05, 0.05, (steps, *env.action_space.shape)).astype(np.float32)
     resets = []
@@ -178,16 +180,17 @@ def main() -> None:
         print(f"{'Walker2d-v5 (MuJoCo, gym.make)':40s} {rates[0]:9.0f} steps/s; its raw mj_step loop "
               f"{rates[1]:.0f} steps/s, env/raw {rates[0] / rates[1]:.2f}")
     print(f"{'id':32s} {'env':>9s} {'unwrapped':>10s} {'raw':>9s} {'raw+reads':>10s} {'env/raw':>8s} "
-          f"{'unwr/raw':>9s} {'reads cap':>9s} {'minimal':>8s} {'env/walker':>10s}")
+          f"{'unwr/raw':>9s} {'reads cap':>9s} {'minimal':>8s} {'env/walker':>10s} {'thesis pads':>11s} {'pads/env':>8s}")
     for env_id in (i for i in registered_ids() if args.match in i):
         env, resets = env_rate(env_id, args.steps)
         bare, _ = env_rate(env_id, args.steps, unwrapped=True)
         raw = raw_rate(env_id, args.steps, resets)
         read = raw_rate(env_id, args.steps, resets, reads=True)
         least = minimal_rate(env_id, args.steps, resets)
+        pads, _ = env_rate(env_id, args.steps, contact_model="thesis")
         versus = f"{env / walker:10.2f}" if walker else f"{'-':>10s}"
         print(f"{env_id:32s} {env:9.0f} {bare:10.0f} {raw:9.0f} {read:10.0f} {env / raw:8.2f} "
-              f"{bare / raw:9.2f} {read / raw:9.2f} {least / raw:8.2f} {versus}")
+              f"{bare / raw:9.2f} {read / raw:9.2f} {least / raw:8.2f} {versus} {pads:11.0f} {pads / env:8.2f}")
 
 
 if __name__ == "__main__":

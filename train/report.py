@@ -43,6 +43,8 @@ SWEEPS = {
     "horizontal landing speed vx m/s (0.3 m drop)": ("drop", "vx_range", (0.0, 0.5, 1.0, 1.5, 2.0),
                                                      {"vz_range": (0.0, 0.0), "drop_height": (0.3, 0.3),
                                                       "reset_noise_scale": 0.02}),
+    "friction mu (random drop on the thesis' pads, contact_model=\"thesis\")": ("drop", "mu", (0.1, 0.2, 0.5, 1.0),
+                                                                              {"contact_model": "thesis"}),
 }
 
 
@@ -137,6 +139,30 @@ def _sweep_lines(seed: int) -> list[str]:
     return lines
 
 
+def _ground_lines(results: dict, seed: int) -> list[str]:
+    """The reference policy on the thesis' ground model (4.3) beside PyBullet's contact: each id's random
+    scenario over the first SWEEP_SEEDS seeds of the main table (whose episodes give the PyBullet figure)
+    and its thesis scenario."""
+    seeds = list(range(seed, seed + SWEEP_SEEDS))
+    lines = ["## The thesis' ground model", "",
+             "Success on PyBullet's compliant contact (the default, the main table's episodes) and on the thesis' "
+             "anchored spring-damper pads of 4.3 (`contact_model=\"thesis\"`, bipeds.envs.contact): the random "
+             f"scenario over seeds {seeds[0]}-{seeds[-1]}, the thesis scenario once.", "",
+             "| id | scenario | pybullet | thesis |", "|---|---|---|---|"]
+    jobs = [(body, task) for body, tasks in BODY_TASKS.items() for task in tasks]
+    for body, task in tqdm(jobs, desc="thesis ground model"):
+        eid = env_id(body, task)
+        named = NAMED_SCENARIOS["walk" if is_walk(body, task) else task]
+        thesis = "thesis" in named or (task == "balance" and body in THESIS_BALANCES)
+        for scenario, runs in (("random", seeds), *((("thesis", [seed]),) if thesis else ())):
+            ours = results[f"{eid}:{scenario}"]["episodes"][:len(runs)]
+            theirs = evaluate(eid, reference_policy, runs, {"scenario": scenario, "contact_model": "thesis"},
+                              progress=False)
+            lines.append(f"| `{eid}` | {scenario} | {np.mean([e['is_success'] for e in ours]):.0%} | "
+                         f"{theirs['success_rate']:.0%} |")
+    return lines + [""]
+
+
 def write_html(markdown_path: Path) -> Path:
     """An HTML rendering of a generated Markdown page, beside it."""
     import markdown
@@ -207,6 +233,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
     if media:
         lines += gait_section(out, seed)
+    lines += _ground_lines(results, seed)
     lines += _sweep_lines(seed)
     lines += [f"_Run on {platform.node() or 'unknown host'} ({platform.processor() or platform.machine()}), "
               f"{time.time() - started:.0f} s._", ""]
