@@ -101,3 +101,16 @@ def test_envs_on_the_thesis_ground_pass_the_checkers_and_repeat(env_id):
 def test_an_unknown_contact_model_is_refused():
     with pytest.raises(ValueError, match="contact_model"):
         bipeds.make("m2d-2link", "drop", contact_model="rigid")
+
+
+def test_the_reference_policies_balance_and_walk_on_the_thesis_ground():
+    """The Table 6.2 drop lands and balances, and b2d-7link walks its 2 m, on the thesis' pads."""
+    drop = bipeds.make("m2d-2link", "drop", contact_model="thesis", scenario="thesis")
+    walk = bipeds.make("b2d-7link", "walk", contact_model="thesis")
+    try:
+        assert run(drop, seed=0, steps=600)["is_success"]
+        info = run(walk, seed=0, steps=1440)
+        assert info["is_success"] and info["pad_contact"].any()
+    finally:
+        drop.close()
+        walk.close()
