@@ -29,6 +29,7 @@ thesis' "smaller time step", 4.3); this runs at the default 1/240 s.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -43,7 +44,7 @@ class ThesisPads:
     """The pads of one body on one terrain, stepped with the physics."""
 
     def __init__(self, client, body, terrain, ground_id: int, physics_dt: float):
-        self.client, self.body, self.terrain, self.dt = client, body, terrain, physics_dt
+        self.body, self.terrain, self.dt = body, terrain, physics_dt
         self.links = list(body.pad_links)
         self.radii = [pad.radius for pad in body.params.pads]
         self.axis = body.plane_axis
@@ -53,6 +54,10 @@ class ThesisPads:
         servoed = set(body.servo_joints)
         self._free = np.array([k for k, joint in enumerate(body.movable) if joint not in servoed])
         self._torque_columns = [body.movable.index(joint) for joint in body.torque_joints]
+        # bound once, as the env does: BulletClient's attribute lookup costs more than some of these calls
+        self._pb = {name: functools.partial(getattr(p, name), physicsClientId=client._client)
+                    for name in ("getLinkStates", "getJointStates", "getMatrixFromQuaternion", "calculateJacobian",
+                                 "calculateMassMatrix", "calculateInverseDynamics", "applyExternalForce")}
         n = len(self.links)
         self.forces = np.zeros((n, 2))
         self.contact = np.zeros(n, dtype=bool)
@@ -68,11 +73,11 @@ class ThesisPads:
     def apply(self, torques) -> None:
         """Compute each pad's ground force for the coming physics step, in which the joints apply
         ``torques`` (``Body.torque_joints`` order), and apply it."""
-        a = self.axis
+        a, push = self.axis, self._pb["applyExternalForce"]
         for k, point in self._update(self.dt, torques):
             force = [0.0, 0.0, self.forces[k, 1]]
             force[a] = self.forces[k, 0]
-            self.client.applyExternalForce(self.body.id, self.links[k], force, point, p.WORLD_FRAME)
+            push(self.body.id, self.links[k], force, point, p.WORLD_FRAME)
 
     def measure(self) -> None:
         """Refresh ``forces`` and ``contact`` for the body as it is now, accumulating nothing."""
@@ -80,60 +85,26 @@ class ThesisPads:
 
     def _update(self, dt: float, torques) -> list[tuple[int, list]]:
         """Each pad's force (into ``forces``); returns (pad, world point) for the pads that carry one."""
-        client, body, a = self.client, self.body, self.axis
-        states = client.getLinkStates(body.id, self.links, computeLinkVelocity=1)
-        touching = []
-        for k, state in enumerate(states):
-            centre = np.array([state[0][a], state[0][2]])
-            if a == 0:
-                depth, normal = self.terrain.penetration(centre, self.radii[k])
-            else:  # a frontal body: the ground is level across its plane
-                depth, normal = self.radii[k] - centre[1] + self.terrain.height(state[0][0]), np.array([0.0, 1.0])
-            if depth > 0.0:
-                touching.append((k, depth, normal, state))
-            else:
-                self._lift(k)
+        touching = self._touching()
         self.contact[:] = False
         if not touching:
             return []
-        # the pads' contact points and their Jacobian rows (normal, then tangent, per pad)
-        joints = client.getJointStates(body.id, body.movable)
+        joints = self._pb["getJointStates"](self.body.id, self.body.movable)
         q = [s[0] for s in joints]
         qd = np.array([s[1] for s in joints])
-        zeros = [0.0] * len(q)
-        rows, points = [], []
-        for k, depth, normal, state in touching:
-            lever = [0.0, 0.0, -self.radii[k] * normal[1]]
-            lever[a] = -self.radii[k] * normal[0]
-            rotation = np.array(client.getMatrixFromQuaternion(state[1])).reshape(3, 3)
-            linear, _ = client.calculateJacobian(body.id, self.links[k], list(rotation.T @ lever), q, zeros, zeros)
-            in_plane = np.array(linear)[[a, 2]]
-            rows += [normal @ in_plane, np.array([normal[1], -normal[0]]) @ in_plane]
-            point = list(state[0])
-            point[a] += lever[a]
-            point[2] += lever[2]
-            points.append(point)
-        jacobian = np.array(rows)
+        jacobian, points = self._contact_rows(touching, q)
         rates = jacobian @ qd  # (normal, tangential) velocity of each contact point
         # f = -(k e + c e' + k_i int e), e = (-depth, slip) per pad
-        drive = np.ravel([(-PAD_STIFFNESS * depth, PAD_STIFFNESS * self._slip[k] + PAD_INTEGRAL_GAIN * self._slip_integral[k])
-                          for k, depth, *_ in touching]) + PAD_DAMPING * rates
-        coupling = np.zeros((len(rows), len(rows)))
+        drive = PAD_DAMPING * rates + np.ravel(
+            [(-PAD_STIFFNESS * depth, PAD_STIFFNESS * self._slip[k] + PAD_INTEGRAL_GAIN * self._slip_integral[k])
+             for k, depth, _, _ in touching])
+        system = np.eye(len(drive))
         if dt > 0.0:
-            # the elements' forces at the step's end, when the contact points move at
-            # rates + dt J M^-1 (tau - h + J^T f):  (1 + dt (c + k dt) J M^-1 J^T) f = -drive
-            free = self._free
-            mass = np.array(client.calculateMassMatrix(body.id, q))[np.ix_(free, free)]
-            generalised = -np.array(client.calculateInverseDynamics(body.id, q, list(qd), zeros))
-            generalised[self._torque_columns] += torques
-            reduced = jacobian[:, free]
-            response = np.linalg.solve(mass, np.column_stack([reduced.T, generalised[free]]))
-            gain = dt * (PAD_DAMPING + PAD_STIFFNESS * dt)
-            coupling = gain * (reduced @ response[:, :-1])
-            drive = drive + PAD_STIFFNESS * dt * rates + gain * (reduced @ response[:, -1])
-        forces, sliding = self._solve(np.eye(len(rows)) + coupling, -drive, rates[1::2])
+            coupling, drive = self._step_end(jacobian, rates, drive, q, qd, torques, dt)
+            system += coupling
+        forces, sliding = self._solve(system, -drive, rates[1::2])
         carried = []
-        for j, (k, depth, normal, state) in enumerate(touching):
+        for j, (k, depth, normal, _) in enumerate(touching):
             f_n, f_t = forces[2 * j], forces[2 * j + 1]
             if f_n <= 0.0:  # touching, but carrying nothing: not anchored
                 self._lift(k)
@@ -149,6 +120,47 @@ class ThesisPads:
             self.forces[k] = f_n * normal + f_t * np.array([normal[1], -normal[0]])
             carried.append((k, points[j]))
         return carried
+
+    def _touching(self) -> list[tuple[int, float, np.ndarray, tuple]]:
+        """(pad, depth, ground normal, link state) of each pad reaching into the ground; the others lift."""
+        a, touching = self.axis, []
+        for k, state in enumerate(self._pb["getLinkStates"](self.body.id, self.links, computeLinkVelocity=1)):
+            if a == 0:
+                depth, normal = self.terrain.penetration(np.array([state[0][0], state[0][2]]), self.radii[k])
+            else:  # a frontal body: the ground is level across its plane
+                depth, normal = self.radii[k] - state[0][2] + self.terrain.height(state[0][0]), np.array([0.0, 1.0])
+            if depth > 0.0:
+                touching.append((k, depth, normal, state))
+            else:
+                self._lift(k)
+        return touching
+
+    def _contact_rows(self, touching, q: list) -> tuple[np.ndarray, list]:
+        """The contact points' Jacobian rows (normal, then tangent, per pad) and their world positions."""
+        a, zeros = self.axis, [0.0] * len(q)
+        rows, points = [], []
+        for k, _, normal, state in touching:
+            lever = [0.0, 0.0, -self.radii[k] * normal[1]]  # centre to contact point
+            lever[a] = -self.radii[k] * normal[0]
+            rotation = np.array(self._pb["getMatrixFromQuaternion"](state[1])).reshape(3, 3)
+            linear, _ = self._pb["calculateJacobian"](self.body.id, self.links[k], list(rotation.T @ lever),
+                                                      q, zeros, zeros)
+            in_plane = np.array(linear)[[a, 2]]
+            rows += [normal @ in_plane, np.array([normal[1], -normal[0]]) @ in_plane]
+            points.append([c + l for c, l in zip(state[0], lever)])
+        return np.array(rows), points
+
+    def _step_end(self, jacobian, rates, drive, q, qd, torques, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """The implicit system for the elements' forces at the step's end, when the contact points move at
+        ``rates + dt J M^-1 (tau - h + J^T f)``:  ``(1 + dt (c + k dt) J M^-1 J^T) f = -drive``."""
+        free = self._free
+        mass = np.array(self._pb["calculateMassMatrix"](self.body.id, q))[np.ix_(free, free)]
+        generalised = -np.array(self._pb["calculateInverseDynamics"](self.body.id, q, list(qd), [0.0] * len(q)))
+        generalised[self._torque_columns] += torques
+        reduced = jacobian[:, free]
+        response = np.linalg.solve(mass, np.column_stack([reduced.T, generalised[free]]))
+        gain = dt * (PAD_DAMPING + PAD_STIFFNESS * dt)
+        return gain * (reduced @ response[:, :-1]), drive + PAD_STIFFNESS * dt * rates + gain * (reduced @ response[:, -1])
 
     def _solve(self, system: np.ndarray, target: np.ndarray, slip_rates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Solve ``system f = target`` for (normal, tangential) pad forces with no pad pulling and none
