@@ -16,7 +16,9 @@ compliant contact uses, so the two models agree on a standing body) and
 is held until ``|F_t|`` would exceed ``mu F_n``: the pad then slides, the
 tangential force stays on the friction limit, and a new holding point is
 taken where the pad stops (4.3, 6.2.5).  The slip ``s`` is integrated from the
-contact point's velocity, so a pad that rolls without slipping stays anchored.
+contact point's velocity, so a pad that rolls without slipping stays anchored;
+the integral term works on the mean slip of the pads a link holds by (a foot's
+heel and toe move together, so it cannot undo a difference between them).
 
 The stiff elements act on light links (a 0.2 kg foot), so they are
 integrated implicitly, as stiff contact solvers do: the forces are those of
@@ -62,7 +64,11 @@ class ThesisPads:
         self.forces = np.zeros((n, 2))
         self.contact = np.zeros(n, dtype=bool)
         self._slip = np.zeros(n)
-        self._slip_integral = np.zeros(n)
+        # the integral acts on each link's mean slip: two pads anchored on one rigid foot cannot undo a
+        # difference in their anchors, and integrating it squeezed heel against toe until one slid
+        parents = [pad.parent for pad in body.params.pads]
+        self._group = [sorted(set(parents)).index(parent) for parent in parents]
+        self._slip_integral = np.zeros(len(set(parents)))
 
     def reset(self) -> None:
         """Lift every pad off: no anchor, no accumulated error."""
@@ -96,29 +102,34 @@ class ThesisPads:
         rates = jacobian @ qd  # (normal, tangential) velocity of each contact point
         # f = -(k e + c e' + k_i int e), e = (-depth, slip) per pad
         drive = PAD_DAMPING * rates + np.ravel(
-            [(-PAD_STIFFNESS * depth, PAD_STIFFNESS * self._slip[k] + PAD_INTEGRAL_GAIN * self._slip_integral[k])
+            [(-PAD_STIFFNESS * depth, PAD_STIFFNESS * self._slip[k] + PAD_INTEGRAL_GAIN * self._slip_integral[self._group[k]])
              for k, depth, _, _ in touching])
         system = np.eye(len(drive))
         if dt > 0.0:
             coupling, drive = self._step_end(jacobian, rates, drive, q, qd, torques, dt)
             system += coupling
         forces, sliding = self._solve(system, -drive, rates[1::2])
-        carried = []
+        carried, holding = [], []
         for j, (k, depth, normal, _) in enumerate(touching):
             f_n, f_t = forces[2 * j], forces[2 * j + 1]
             if f_n <= 0.0:  # touching, but carrying nothing: not anchored
                 self._lift(k)
                 continue
             slip_rate = rates[2 * j + 1]
-            if sliding[j]:  # re-anchor where the spring agrees with the friction force
-                self._slip_integral[k] = 0.0
+            if sliding[j] and dt > 0.0:  # re-anchor where the spring agrees with the friction force
                 self._slip[k] = -(f_t + PAD_DAMPING * slip_rate) / PAD_STIFFNESS
-            else:
+            elif dt > 0.0:
                 self._slip[k] += slip_rate * dt
-                self._slip_integral[k] += self._slip[k] * dt
+                holding.append(k)
             self.contact[k] = True
             self.forces[k] = f_n * normal + f_t * np.array([normal[1], -normal[0]])
             carried.append((k, points[j]))
+        for group in range(len(self._slip_integral) if dt > 0.0 else 0):
+            held = [k for k in holding if self._group[k] == group]
+            if held:
+                self._slip_integral[group] += float(np.mean(self._slip[held])) * dt
+            else:  # lifted or sliding: a new holding point will be taken
+                self._slip_integral[group] = 0.0
         return carried
 
     def _touching(self) -> list[tuple[int, float, np.ndarray, tuple]]:
@@ -203,4 +214,4 @@ class ThesisPads:
 
     def _lift(self, k: int) -> None:
         self.forces[k] = 0.0
-        self._slip[k] = self._slip_integral[k] = 0.0
+        self._slip[k] = 0.0

@@ -31,8 +31,8 @@ def test_2link_thesis_drop_lands_and_balances():
 @pytest.mark.xfail(strict=True, reason=(
     "known limitation (Table 6.4): the foot lands on the 5.6.2 point, but with the body pitched ~0.4 rad "
     "forward by the leg's swing (conserved momentum); at the impact the LQR's leg and body errors cancel, so it "
-    "asks under 60 N m while the leg folds and the CG never vaults over the foot; even a pinned foot falls; only "
-    "touchdowns with the knee bent backwards 0.35-0.55 rad balance (see the issue note)"))
+    "asks under 60 N m while the leg folds and the CG never vaults over the foot; even a pinned foot falls, and so "
+    "do fixed touchdown poses (hip 0.9-1.1 rad, knee +-0.35-0.55 rad) and the thesis' ground model (see the notes)"))
 def test_thesis_drop_of_the_3link():
     assert outcome("m2d-3link", "drop", scenario="thesis").is_success
 
