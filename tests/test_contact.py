@@ -32,7 +32,8 @@ def test_a_standing_body_rests_on_springs_that_carry_its_weight():
         weight = body.total_mass * GRAVITY
         assert info["pad_contact"].all()
         assert info["pad_forces"][:, 1].sum() == pytest.approx(weight, rel=0.01)
-        assert abs(info["pad_forces"][:, 0].sum()) < 0.01 * weight
+        # no pad pushes sideways: heel and toe, anchored on one rigid foot, are not squeezed together
+        assert np.abs(info["pad_forces"][:, 0]).max() < 0.002 * weight
         # no pad is held up by PyBullet's contact: each sinks by its own force over the stiffness
         sunk = body.params.pads[0].radius - env.unwrapped._reading.pad_positions[:, 1]
         np.testing.assert_allclose(sunk, info["pad_forces"][:, 1] / PAD_STIFFNESS, atol=2e-4)
