@@ -176,12 +176,13 @@ class ThesisPads:
     def _solve(self, system: np.ndarray, target: np.ndarray, slip_rates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Solve ``system f = target`` for (normal, tangential) pad forces with no pad pulling and none
         outside its friction cone: a pad that would pull carries nothing, one that would slip has its
-        tangential row replaced by ``f_t = -mu f_n sign(slip rate)``, and a pad taken off that the others
-        would press down again is put back (a few passes of this active-set search)."""
+        tangential row replaced by ``f_t = -mu f_n sign(slip rate)`` (tested first: a stuck pad's tangential
+        demand can drag its normal force negative), and a pad taken off that the others would press down
+        again is put back, frictionless for this step (a few passes of this active-set search)."""
         n = len(target) // 2
         on, sliding, sign = np.ones(n, dtype=bool), np.zeros(n, dtype=bool), np.zeros(n)
         mu = self.terrain.mu
-        for _ in range(3 * n + 1):
+        for _ in range(4 * n + 1):
             matrix, rhs = system.copy(), target.copy()
             for j in range(n):
                 if not on[j]:
@@ -194,22 +195,25 @@ class ThesisPads:
                     rhs[2 * j + 1] = 0.0
             forces = np.linalg.solve(matrix, rhs)
             normal, tangential = forces[0::2], forces[1::2]
-            pulling = on & (normal <= 0.0)
-            if pulling.any():
-                on &= ~pulling
-                continue
-            slipping = on & ~sliding & (np.abs(tangential) > mu * normal)
+            # first the friction limit: a stuck pad's tangential demand can drag its normal force negative
+            slipping = on & ~sliding & (np.abs(tangential) > mu * np.maximum(normal, 0.0))
             if slipping.any():
                 sliding |= slipping
                 moving = np.abs(slip_rates) > 1e-3  # friction opposes the slip; at rest, the pull
                 sign[slipping] = np.where(moving, -np.sign(slip_rates), np.sign(tangential))[slipping]
+                continue
+            pulling = on & (normal <= 0.0)
+            if pulling.any():
+                on &= ~pulling
                 continue
             # the normal force an off pad would carry, the others as they are
             pressed = [j for j in np.flatnonzero(~on)
                        if target[2 * j] - system[2 * j] @ forces > 0.0]
             if not pressed:
                 break
-            on[pressed] = True
+            # back on without friction: its own friction, through the foot's rotation, had lifted it
+            # (Painleve's paradox of a stiff contact), and it would be taken off again
+            on[pressed], sliding[pressed], sign[pressed] = True, True, 0.0
         return forces, sliding
 
     def _lift(self, k: int) -> None:
