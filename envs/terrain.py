@@ -95,7 +95,7 @@ class Terrain:
         self.mu = self.mu_range[0]
         self.id = None
         self._client = None
-        self._profile = None
+        self._profile = stairs.profile(HALF_LENGTH) if stairs is not None else None  # for penetration()
 
     def build(self, client) -> int:
         """Create the ground body in ``client`` (once) and return its id."""
@@ -176,8 +176,6 @@ class Terrain:
         if self.stairs is None:  # the incline's surface passes through the origin
             normal = np.array(self.normal(0.0))
             return radius - float(centre @ normal), normal
-        if self._profile is None:
-            self._profile = self.stairs.profile(HALF_LENGTH)
         start, end = self._profile[:-1], self._profile[1:]
         along = end - start
         share = np.clip(((centre - start) * along).sum(axis=1) / (along * along).sum(axis=1), 0.0, 1.0)

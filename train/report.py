@@ -73,6 +73,15 @@ def is_walk(body: str, task: str) -> bool:
     return issubclass(task_class(body, task), Walk)
 
 
+def named_scenarios(body: str, task: str) -> tuple[str, ...]:
+    """The named scenarios the report runs once for ``task`` on ``body`` (it films the first)."""
+    named = NAMED_SCENARIOS["walk" if is_walk(body, task) else task]
+    return named + ("thesis",) if task == "balance" and body in THESIS_BALANCES else named
+
+
+JOBS = [(body, task) for body, tasks in BODY_TASKS.items() for task in tasks]  # every registered (body, task)
+
+
 def mean_std(mean, std, digits=2) -> str:
     """``mean ± std`` for a table cell, ``-`` when there is no mean."""
     return "-" if mean is None else f"{mean:.{digits}f} ± {std:.{digits}f}"
@@ -149,11 +158,9 @@ def _ground_lines(results: dict, seed: int) -> list[str]:
              "anchored spring-damper pads of 4.3 (`contact_model=\"thesis\"`, bipeds.envs.contact): the random "
              f"scenario over seeds {seeds[0]}-{seeds[-1]}, the thesis scenario once.", "",
              "| id | scenario | pybullet | thesis |", "|---|---|---|---|"]
-    jobs = [(body, task) for body, tasks in BODY_TASKS.items() for task in tasks]
-    for body, task in tqdm(jobs, desc="thesis ground model"):
+    for body, task in tqdm(JOBS, desc="thesis ground model"):
         eid = env_id(body, task)
-        named = NAMED_SCENARIOS["walk" if is_walk(body, task) else task]
-        thesis = "thesis" in named or (task == "balance" and body in THESIS_BALANCES)
+        thesis = "thesis" in named_scenarios(body, task)
         for scenario, runs in (("random", seeds), *((("thesis", [seed]),) if thesis else ())):
             ours = results[f"{eid}:{scenario}"]["episodes"][:len(runs)]
             theirs = evaluate(eid, reference_policy, runs, {"scenario": scenario, "contact_model": "thesis"},
@@ -184,15 +191,12 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
     rows, media_rows, results = [], [], {}
-    jobs = [(body, task) for body, tasks in BODY_TASKS.items() for task in tasks]
-    for body, task in tqdm(jobs, desc="reference report"):
+    for body, task in tqdm(JOBS, desc="reference report"):
         eid = env_id(body, task)
         scenarios = [("random", {"scenario": "random"}, list(range(seed, seed + episodes)))]
         for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b2d") else ():
             scenarios.append((label, {"scenario": "random", **variant}, list(range(seed, seed + episodes))))
-        named = NAMED_SCENARIOS["walk" if is_walk(body, task) else task]
-        if task == "balance" and body in THESIS_BALANCES:
-            named = named + ("thesis",)
+        named = named_scenarios(body, task)
         scenarios += [(name, {"scenario": name}, [seed]) for name in named]
         for label, kwargs, seeds in scenarios:
             result = evaluate(eid, reference_policy, seeds, kwargs, progress=False)
