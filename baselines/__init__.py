@@ -13,12 +13,11 @@ def reference_policy(env):
     base = env.unwrapped
     if not base.params.legs:
         return MonopedReference.for_env(env)
-    task = base.task.name
-    if task in ("walk", "incline", "stairs"):
+    if base.task.reference == "walking":
         from bipeds.baselines.walking import WalkingReference
 
         return WalkingReference.for_env(env)
-    single = task == "balance" and base.task.support == "single"
+    single = base.task.name == "balance" and base.task.support == "single"
     policy = SingleSupportReference if single else DoubleSupportReference
     return policy(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt)
 

@@ -19,46 +19,18 @@ Both sense only through the observation.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from bipeds.baselines.lqr import balance_gains
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.servo import capped_gains, joint_inertias
-from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.envs.tasks import free_leg_pose, level_extensions
+from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.bodies import record
 from bipeds.urdf.parameters import EXTENSION_RANGE, BodyParameters
+from bipeds.urdf.poses import free_leg_pose, level_extensions, virtual_leg
 
-MATCHING_MONOPED = {"b2d-3link": "m2d-2link", "b2d-5link": "m2d-3link", "b2d-7link": "m2d-4link"}
 PAIRING_GAINS = (60.0, 6.0)  # N m/rad, N m s/rad: each leg servoed onto the legs' mean
 FREE_FOOT_GAINS = (40.0, 4.0)  # N m/rad, N m s/rad: Table 6.19's foot gains hold a free foot level
-
-
-def virtual_leg(params: BodyParameters) -> BodyParameters:
-    """The monoped whose one leg is both of ``params``' legs together (6.2.1).
-
-    Each virtual link has the summed mass of its pair and their mean length
-    (Table 6.7's legs differ: 1.2 m and 1.0 m), and the joints and pads drop
-    their side (``left_hip`` -> ``hip``).
-    """
-    def plain(name: str | None) -> str | None:
-        return None if name is None else name.removeprefix("left_")
-
-    segments = []
-    for seg in params.segments:
-        if seg.name.startswith("right_"):
-            continue
-        if seg.name.startswith("left_"):
-            twin = params.segment("right_" + seg.name.removeprefix("left_"))
-            seg = replace(seg, name=plain(seg.name), parent=plain(seg.parent), joint=plain(seg.joint),
-                          mass=seg.mass + twin.mass, length=0.5 * (seg.length + twin.length),
-                          torque_limit=seg.torque_limit + twin.torque_limit)
-        segments.append(seg)
-    pads = tuple(replace(pad, name=plain(pad.name), parent=plain(pad.parent))
-                 for pad in params.pads if pad.name.startswith("left_"))
-    return replace(params, key=f"{params.key}-virtual-leg", variant="", segments=tuple(segments), pads=pads,
-                   pinned_at=plain(params.pinned_at), description=f"virtual leg of {params.name}")
 
 
 def one_foot_gains(params: BodyParameters, dt: float | None = None):
@@ -95,7 +67,7 @@ class DoubleSupportReference:
             self.virtual, [f"q_{j}" for j in virtual_joints] + [f"qd_{j}" for j in virtual_joints]
             + [f"contact_{p.name}" for p in self.virtual.pads],
             virtual_torques, [self.virtual.segment(s.name).torque_limit for s in self.virtual.actuated
-                              if s.kind == "revolute"], dt, weights=MATCHING_MONOPED[params.key])
+                              if s.kind == "revolute"], dt, weights=record(params.key).matching_monoped)
         index = {j: k for k, j in enumerate(self.layout.joints)}
         # columns averaged into each virtual joint, and the pads OR-ed into each virtual pad
         self._pairs = [[index[j]] if j.startswith("root_") else [index[j], index["right_" + j.removeprefix("left_")]]
@@ -155,9 +127,9 @@ class SingleSupportReference:
         inertia = joint_inertias(self.kin, np.zeros(self.layout.n))
         self._free_feet = [(self.torque_joint_names.index(s.joint), s.name, capped_gains(*FREE_FOOT_GAINS,
                             inertia[s.joint], dt)) for s in params.segments
-                           if s.angle == 0.0 and s.parent is not None and s.name.startswith("right_")]
+                           if s.role == "foot" and s.side == "right"]
         self._strokes = np.array([extensions.get(s.name, 0.0) / EXTENSION_RANGE[1]
-                                  for s in params.segments if s.kind == "prismatic"])
+                                  for s in params.segments if s.role == "extension"])
 
     def reset(self) -> None:
         """Stateless: nothing to reset."""

@@ -1,13 +1,11 @@
 """Balance gains by the steady-state LQR (thesis 5.2.1, eqs 5.1-5.6).
 
-Q and R are the thesis' own weighting matrices (6.1.1-6.1.3 monopeds, printed
-in the state order of :mod:`bipeds.baselines.linearize`: angle, rate of each
-link from the pin upward; 6.2.1-6.2.3 bipeds on one foot, printed in the
-thesis' link order theta_1.. = body, stance leg, free leg, with the inputs
-stance hip, stance knee (ankle), free hip, free knee).  Each entry names the
-links and inputs its diagonals belong to, and is placed into the model's own
-order.  The 7-link's Q is not printed (6.2.3 gives only R): the 5-link's is
-used.  The gains are always computed from the body's linearised model with
+Q and R are the thesis' own weighting matrices, kept in each body's record
+(:class:`~bipeds.urdf.record.LqrWeights`: 6.1.1-6.1.3 monopeds, printed in the
+state order of :mod:`bipeds.urdf.linearize`, angle and rate of each link
+from the pin upward; 6.2.1-6.2.4 bipeds on one foot, printed in the thesis'
+link order).  Each names the links and inputs its diagonals belong to, and is
+placed into the model's own order.  The gains are always computed from the body's linearised model with
 ``control.lqr``; they change whenever the body's parameters do.
 """
 
@@ -19,41 +17,15 @@ from functools import lru_cache
 import control
 import numpy as np
 
-from bipeds.baselines.linearize import LinearModel, pinned_model
+from bipeds.urdf.linearize import LinearModel, pinned_model
+from bipeds.urdf.bodies import record
 from bipeds.urdf.parameters import BodyParameters
-
-_FIVE_LINK_Q = (50.0, 10.0, 50.0, 5.0, 50.0, 5.0, 100.0, 10.0, 50.0, 5.0)
-_FIVE_LINK_ORDER = ("torso", "left_thigh", "left_shank", "right_thigh", "right_shank")
-# key -> (state links in the printed order, diag Q (angle, rate per link), inputs in order, diag R)
-THESIS_WEIGHTS = {
-    # 6.1.1: Q = diag(50, 1, 50, 1) on (leg, leg rate, body, body rate), R = 100
-    "m2d-2link": (("leg", "torso"), (50.0, 1.0, 50.0, 1.0), ("hip",), (100.0,)),
-    # 6.1.2: Q = diag(5, 50, 5, 50, 50, 50), R = I (knee, hip)
-    "m2d-3link": (("shank", "thigh", "torso"), (5.0, 50.0, 5.0, 50.0, 50.0, 50.0), ("knee", "hip"), (1.0, 1.0)),
-    # 6.1.3: the same Q, R = diag(50, 1, 1) (ankle, knee, hip)
-    "m2d-4link": (("shank", "thigh", "torso"), (5.0, 50.0, 5.0, 50.0, 50.0, 50.0), ("ankle", "knee", "hip"),
-                  (50.0, 1.0, 1.0)),
-    # 6.2.1 one foot: Q = diag(50, 8, 50, 5, 120, 5), R = diag(1, 0.5)
-    "b2d-3link": (("torso", "left_leg", "right_leg"), (50.0, 8.0, 50.0, 5.0, 120.0, 5.0),
-                  ("left_hip", "right_hip"), (1.0, 0.5)),
-    # 6.2.2 one foot: Q = diag(50, 10, 50, 5, 50, 5, 100, 10, 50, 5), R = I
-    "b2d-5link": (_FIVE_LINK_ORDER, _FIVE_LINK_Q, ("left_hip", "left_knee", "right_hip", "right_knee"),
-                  (1.0, 1.0, 1.0, 1.0)),
-    # 6.2.3 one foot: R = diag(20, 1, 1, 1, 1) (the ankle's weight matches the printed K best); Q as 6.2.2
-    "b2d-7link": (_FIVE_LINK_ORDER, _FIVE_LINK_Q, ("left_ankle", "left_hip", "left_knee", "right_hip", "right_knee"),
-                  (20.0, 1.0, 1.0, 1.0, 1.0)),
-    # 6.2.4 one foot, frontal plane: Q = diag(50, 8, 2000, 5, 50, 5), R = diag(1, 0.5), on the states of the
-    # frontal equations (4.107-4.109, A.5): stance leg, body, free leg, so the 2000 holds the body near its
-    # equilibrium as 6.2.4's text says.  (A.5's linear model in that order reproduces the printed K within
-    # 0.5 % for a fitted body geometry; with the 2000 on the stance leg no geometry comes within 30 %.)
-    "bf2d-3link": (("left_leg", "torso", "right_leg"), (50.0, 8.0, 2000.0, 5.0, 50.0, 5.0),
-                   ("left_hip", "right_hip"), (1.0, 0.5)),
-}
 
 
 def thesis_weights(weights_key: str, model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
-    """The thesis' Q and R for ``weights_key``, in ``model``'s state and input order."""
-    links, q_diag, inputs, r_diag = THESIS_WEIGHTS[weights_key]
+    """The thesis' Q and R of body ``weights_key``'s record, in ``model``'s state and input order."""
+    weights = record(weights_key).lqr_weights
+    links, q_diag, inputs, r_diag = weights.links, weights.q_diag, weights.inputs, weights.r_diag
     states = [name for link in links for name in (f"theta_{link}", f"dtheta_{link}")]
     Q = np.zeros((len(model.states),) * 2)
     R = np.zeros((len(model.inputs),) * 2)
@@ -88,9 +60,9 @@ def balance_gains(params: BodyParameters, dt: float | None = None, weights: str 
                   free_pose: tuple = ()) -> BalanceGains:
     """LQR gains of ``params`` about its pinned equilibrium (5.8, 5.9).
 
-    ``weights`` names the THESIS_WEIGHTS entry (default: the body's key; a
-    biped's virtual leg uses its monoped's); ``free_pose`` places a biped's
-    free leg (see :func:`~bipeds.baselines.linearize.pinned_model`).
+    ``weights`` names the body whose record's weights are used (default: the body's key; a
+    biped's virtual leg uses its matching monoped's); ``free_pose`` places a biped's
+    free leg (see :func:`~bipeds.urdf.linearize.pinned_model`).
 
     With ``dt=None`` the thesis' continuous design (5.5, 5.6), whose gains
     are the ones printed in 6.1; with a control period ``dt`` the same

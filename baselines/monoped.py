@@ -17,8 +17,8 @@ import numpy as np
 
 from bipeds.baselines.landing import touchdown_angle
 from bipeds.baselines.lqr import balance_gains
-from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.envs.scenarios import THESIS_DROPS
+from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.bodies import RECORDS
 from bipeds.urdf.parameters import GRAVITY, BodyParameters
 
 FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos (in a long flight)
@@ -80,7 +80,7 @@ class MonopedReference:
         self._input_rows = [self.torque_joint_names.index(j) for j in model.inputs]
         self._equilibrium = np.array([v for link in model.links for v in (model.equilibrium[link], 0.0)])
         self.pin_link, self.pin_along = params.pin_point()
-        self.foot_links = tuple(s.name for s in params.segments if s.parent is not None and s.angle == 0.0)
+        self.foot_links = tuple(s.name for s in params.segments if s.role == "foot")
         self._joint_child = {s.joint: s.name for s in params.segments if s.joint}
         self._knee_joints = [self.joint_names.index(s.joint) for s in params.segments
                                  if s.kind == "revolute" and s.joint not in (None, "hip") and s.name not in self.foot_links]
@@ -247,7 +247,8 @@ class MonopedReference:
         6.4, 6.6 angles; upright for a biped's virtual leg); the servos then have natural frequency
         ``FLIGHT_FREQUENCY`` and damping ratio ``FLIGHT_DAMPING``.
         """
-        drop = THESIS_DROPS.get(self.params.key)
+        body = RECORDS.get(self.params.key)
+        drop = body.drop if body else None
         pose = self.kin.joint_vector(0.0, 0.0, drop.angles if drop else {})
         k = self.joint_names.index(joint)
         inertia = 1.0 / np.linalg.inv(self.kin.mass_matrix(pose))[k, k]

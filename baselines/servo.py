@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bipeds.envs.kinematics import PlanarKinematics
+from bipeds.urdf.kinematics import PlanarKinematics
 
 DAMPING_CAP = 0.5
 STIFFNESS_CAP = 0.25

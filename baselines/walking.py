@@ -13,7 +13,7 @@ body alone.
 Goals chosen by the state machine (the regulator method of 5.7.3):
 
 * body (eq 5.21): the body link at its lean, a linear function of the
-  ground slope (6.3.4; b2d-3link leans forward uphill only, ``BODY_TUNING``),
+  ground slope (6.3.4; b2d-3link leans forward uphill only, the body record's ``walking`` tuning),
   the slope estimated from the last two footholds (each
   stance foot where it stands, loaded and settled, as double support ends),
   on stairs the flight's mean slope (surface information, 5.7.4: footholds
@@ -24,7 +24,7 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   ``NEUTRAL_FRACTION v sqrt(h / g)`` ahead of the centre of mass, moved by
   the speed error (``K_SPEED``; when too fast a body's ``brake_gain``) and
   its integral (taken near the command, ``INTEGRATION_FROUDE``; beyond it
-  unwound on bodies that ``unwind``, ``BODY_TUNING``) to reach the
+  unwound on bodies that ``unwind``, the body record's ``walking`` tuning) to reach the
   commanded speed, and never beyond the capture point of the step's mean
   speed (``VAULT_LIMIT``); the path
   (inverse kinematics of thigh and shank, or of leg and extension) is paced
@@ -58,7 +58,7 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
 The servos are desired accelerations of these outputs, critically damped at
 ``BANDWIDTH``; the joint torques that produce them with the supporting pads
 held on the ground are solved from the body's dynamics
-(:class:`~bipeds.baselines.dynamics.ComputedTorque`).  This departs from the
+(:class:`~bipeds.baselines.computed_torque.ComputedTorque`).  This departs from the
 thesis' independent PD torques (eqs 5.21-5.25 with Tables 6.15, 6.17, 6.19):
 on PyBullet at the 120 Hz control rate those gains let the 2 m body pitch
 forward and fall within 2-4 s on all three bodies (measured), because the
@@ -75,10 +75,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bipeds.baselines.biped_balance import ObservationLayout
-from bipeds.baselines.dynamics import ComputedTorque, Demand
-from bipeds.envs.kinematics import PlanarKinematics
+from bipeds.baselines.computed_torque import ComputedTorque, Demand
+from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.envs.terrain import Stairs
-from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
+from bipeds.urdf.bodies import record
+from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, LEG_ROLES, BodyParameters
 
 BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0}  # rad/s, critically damped
 DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
@@ -115,38 +116,6 @@ MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downh
 VAULT_LIMIT = 1.0
 MIN_VAULT_TIME = 0.05  # s of the step before its mean speed counts
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
-
-
-@dataclass(frozen=True)
-class BodyTuning:
-    """Where a body departs from the shared constants (the thesis, too, tuned its walking gains per body,
-    Tables 6.15-6.19)."""
-
-    brake_gain: float = K_SPEED  # s, K_SPEED's counterpart when too fast
-    stairs_yield: float = STAIRS_YIELD
-    # outside the integration band the speed integral runs back toward zero (at the band's rate) when the
-    # error opposes it, instead of being held
-    unwinds: bool = False
-    # downhill the body leans back by LEAN_PER_SLOPE, as it leans forward uphill; if not, by no more than
-    # foothold noise (MIN_YIELD_SLOPE) reads as a slope; on stairs it leans to the flight either way
-    leans_back: bool = True
-
-
-BODY_TUNING = {
-    # slow on a flight (0.35-0.45 m/s, integral near -0.35 m), held, it ran away to 1-2.5 m/s on the level
-    # beyond and fell (stairs down, seeds 0-29: 20 -> 29 of 30 unwinding; its five walking cells 122 -> 133 of
-    # 150).  b2d-7link's CG speed crosses the band within its steps: unwinding there lost the correction it
-    # needs downhill (stairs down, seeds 0-19: 18 -> 14 of 20).  Leaning its 2 m body back downhill shifted
-    # the CG about 3 cm back at -5 deg, a fifth of its 0.17 m steps: it braked and dawdled (every failure there
-    # too slow, none a fall).  Not leaning back: -5 deg, seeds 0-49, 33 of 50 -> 50 (50-59: 10); -10 deg, seeds 0-9,
-    # 5 -> 10 (its other cells over seeds 0-29: flat 30 -> 30, +5 deg 26 -> 25, stairs unchanged).  On the
-    # 1 m legged bodies the lean is needed (without it, -5 deg: b2d-5link and b2d-7link 10 -> 7 of 10)
-    "b2d-3link": BodyTuning(unwinds=True, leans_back=False),
-    # on point feet, with no ankle to brake, it ran down a flight at 0.6-0.8 m/s with the brake gain 0.1 and
-    # still too fast in 2 of 10 seeds riding 0.75 of the ramp (0 of 10 on the whole ramp; b2d-7link, braking
-    # with its feet, arrived too fast in 3 of 10 on the whole ramp)
-    "b2d-5link": BodyTuning(brake_gain=0.2, stairs_yield=1.0),
-}
 
 
 def tracking(kind: str, reference, value: float, rate: float) -> float:
@@ -239,30 +208,31 @@ class WalkingReference:
         self.kin = PlanarKinematics(params, self.joint_names)
         self.torque_joint_names = tuple(torque_joint_names)
         self._limits = np.asarray(torque_limits, dtype=float)
-        self._extensions = [s for s in params.segments if s.kind == "prismatic"]
+        self._extensions = [s for s in params.segments if s.role == "extension"]
         self.solver = ComputedTorque(params, self.joint_names,
                                      list(self.torque_joint_names) + [s.joint for s in self._extensions])
         # each link's absolute angle is linear in q: its row of unit-rate responses
         zero = np.zeros(self.n)
         self._angle_rows = {s.name: np.array([self.kin.frames(zero, e)[s.name][5] for e in np.eye(self.n)])
                             for s in params.segments}
-        self._pads = {side: [pad for pad in params.pads if pad.name.startswith(side + "_")] for side in params.legs}
+        self._pads = {side: [pad for pad in params.pads if params.segment(pad.parent).side == side] for side in params.legs}
         self._pad_rows = {side: [self.layout.pads.index(pad.name) for pad in pads]
                           for side, pads in self._pads.items()}
         self._legs = {side: self._leg(side) for side in params.legs}
         self.leg_length = params.leg_length
         self._integration_band = INTEGRATION_FROUDE * math.sqrt(GRAVITY * self.leg_length)
         self._torque_caps = np.minimum(self._limits, TORQUE_CAP * self.kin.total_mass * GRAVITY * self.leg_length)
-        self.tuning = BODY_TUNING.get(params.key, BodyTuning())
+        self.tuning = record(params.key).walking
+        self._brake_gain = K_SPEED if self.tuning.brake_gain is None else self.tuning.brake_gain
+        self._stairs_yield = STAIRS_YIELD if self.tuning.stairs_yield is None else self.tuning.stairs_yield
         self._time = 0.0
         self._phase = Phase()
 
     def _leg(self, side: str) -> Leg:
-        segs = [s for s in self.params.segments if s.name.startswith(side + "_") and s.kind == "revolute"
-                and s.angle != 0.0]
+        segs = [s for s in self.params.segments if s.side == side and s.role in LEG_ROLES]
         pad = self._pads[side][0]
         knee = f"{side}_knee" if f"{side}_knee" in self.joint_names else None
-        extension = next((s for s in self.params.segments if s.kind == "prismatic" and s.name.startswith(side)), None)
+        extension = next((s for s in self.params.segments if s.role == "extension" and s.side == side), None)
         if knee is None:
             along, _ = self.params.pad_center(pad)  # on the extension, whose origin slides from the leg's end
             reach = along + (self.params.attach_point(extension) if extension else 0.0)
@@ -381,7 +351,7 @@ class WalkingReference:
             error = math.copysign(band, error) if self.tuning.unwinds and phase.speed_error_integral * error < 0 else 0.0
         phase.speed_error_integral = float(np.clip(phase.speed_error_integral + error * self.dt,
                                                    -MAX_SPEED_INTEGRAL, MAX_SPEED_INTEGRAL))
-        gain = self.tuning.brake_gain if speed > target else K_SPEED
+        gain = self._brake_gain if speed > target else K_SPEED
         reach = (NEUTRAL_FRACTION * speed * math.sqrt(height / GRAVITY) + gain * (speed - target)
                  + K_SPEED_INTEGRAL * phase.speed_error_integral)
         reach = float(np.clip(reach, -MAX_REACH * self.leg_length, MAX_REACH * self.leg_length))
@@ -470,10 +440,10 @@ class WalkingReference:
         gradient = flight.rise / flight.run
         top, bottom = flight.start - flight.run, flight.edges[-1]
         ramp = -gradient * (min(max(cg_x, top), bottom) - top)
-        sink = self.tuning.stairs_yield * (ramp - flight.height(foot_x))
+        sink = self._stairs_yield * (ramp - flight.height(foot_x))
         if sink >= 0.0:
             return 0.0, 0.0
-        return sink, (-self.tuning.stairs_yield * gradient * speed if top < cg_x < bottom else 0.0)
+        return sink, (-self._stairs_yield * gradient * speed if top < cg_x < bottom else 0.0)
 
     def _servo(self, kind: str, link: str, frames, reference):
         """Goal for ``link``'s absolute angle tracking ``reference`` = (angle, rate, acceleration)."""

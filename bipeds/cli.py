@@ -32,7 +32,7 @@ def _list(args) -> None:
 
 def _gains(args) -> None:
     from bipeds.baselines import balance_gains
-    from bipeds.urdf.parameters import body_parameters
+    from bipeds.urdf.bodies import body_parameters
 
     gains = balance_gains(body_parameters(args.body), args.dt)
     if args.json:

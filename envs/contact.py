@@ -48,7 +48,7 @@ class ThesisPads:
     def __init__(self, client, body, terrain, ground_id: int, physics_dt: float):
         self.body, self.terrain, self.dt = body, terrain, physics_dt
         self.links = list(body.pad_links)
-        self.radii = [pad.radius for pad in body.params.pads]
+        self.radii = list(body.pad_radii)
         self.axis = body.plane_axis
         for link in self.links:  # the pads leave PyBullet's contact to this model
             for ground_link in range(-1, client.getNumJoints(ground_id)):

@@ -14,13 +14,13 @@ from gymnasium import spaces
 from pybullet_utils import bullet_client
 
 from bipeds.envs import posture
-from bipeds.envs.body import Body
 from bipeds.envs.contact import CONTACT_MODELS, ThesisPads
-from bipeds.envs.registry import DEFAULT_VARIANTS, task_class
+from bipeds.envs.registry import task_class, task_variant
 from bipeds.envs.terrain import Terrain, checked_range
+from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.generate import body_urdf, urdf_path
-from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
-                                     body_parameters)
+from bipeds.urdf.physics import Body
+from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS
 
 CAMERA_DISTANCE, CAMERA_HEIGHT = 5.5, 1.6  # m
 MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
@@ -95,7 +95,7 @@ class BipedEnv(gym.Env):
         for name, value in (("width", width), ("height", height)):
             if isinstance(value, bool) or not isinstance(value, int) or not 16 <= value <= 4096:
                 raise ValueError(f"{name} must be an integer in [16, 4096], got {value!r}")
-        variant = DEFAULT_VARIANTS.get((body, task)) if variant is None else variant
+        variant = task_variant(body, task) if variant is None else variant
         self.params = body_parameters(body, variant).with_changes(link_masses, link_lengths)
         self.task = task_type(**task_kwargs)
         self.task.bind(self.params)
@@ -131,7 +131,7 @@ class BipedEnv(gym.Env):
             + [f"contact_{pad}" for pad in self.body.pad_names]
         )
         self.observation_space = spaces.Box(-np.inf, np.inf, (2 * n + len(self.body.pad_names),), np.float32)
-        self.torque_joint_names = tuple(s.joint for s in self.body.torque_segments)
+        self.torque_joint_names = self.body.torque_joint_names
         self._torques = np.zeros(len(self.body.torque_joints))
         self._torso = self.body.link_index[self.params.segments[0].name]
         self._servo_forces = [EXTENSION_FORCE] * len(self.body.servo_joints)

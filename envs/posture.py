@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from bipeds.envs.body import Reading
+from bipeds.urdf.physics import Reading
 
 UPRIGHT_TOLERANCE = 0.15  # rad
 CG_TOLERANCE = 0.05  # m

@@ -1,9 +1,10 @@
-"""The body x task table, the ``bipeds/<Body>-<Task>-v0`` ids and ``make``.
+"""The ``bipeds/<Body>-<Task>-v0`` ids, generated from the body records, and ``make``.
 
-Body names are the thesis' program names (Appendix C) in CamelCase
-(``m2d-2link`` -> ``M2D2Link``), task names capitalised (``drop`` -> ``Drop``).
-The time limit is ``max_episode_steps`` control steps: the task's duration at
-the default control period (``physics_dt * frame_skip`` = 1/120 s).
+Each body's record (:mod:`bipeds.urdf.bodies`) lists its tasks and the task class each
+stands for; body names are the thesis' program names (Appendix C) in CamelCase
+(``m2d-2link`` -> ``M2D2Link``), task names capitalised (``drop`` -> ``Drop``).  The
+time limit is ``max_episode_steps`` control steps: the task's duration at the default
+control period (``physics_dt * frame_skip`` = 1/120 s).
 """
 
 from __future__ import annotations
@@ -12,37 +13,27 @@ import gymnasium as gym
 
 from bipeds.envs.tasks import Balance, Drop, Incline, Task
 from bipeds.envs.walking import InclineWalk, StairsWalk, Walk
-from bipeds.urdf.parameters import BODIES
+from bipeds.urdf.bodies import RECORDS, record
 
 DEFAULT_DT = 2.0 / 240.0
-MONOPED_TASKS = ("drop", "balance", "incline")
-SAGITTAL_BIPED_TASKS = ("drop", "balance", "walk", "incline", "stairs")
-BODY_TASKS: dict[str, tuple[str, ...]] = {
-    "m2d-2link": MONOPED_TASKS,
-    "m2d-3link": MONOPED_TASKS,
-    "m2d-4link": MONOPED_TASKS,
-    "b2d-3link": SAGITTAL_BIPED_TASKS,
-    "b2d-5link": SAGITTAL_BIPED_TASKS,
-    "b2d-7link": SAGITTAL_BIPED_TASKS,
-    "bf2d-3link": ("balance",),  # 6.2.4: shift onto one leg and hold eq 5.26's equilibrium
-}
-# a task name means one class on monopeds and another on bipeds: a monoped's
-# incline is a drop onto the slope, a biped's a walk on it (6.3.4)
-MONOPED_TASK_CLASSES = {t.name: t for t in (Drop, Balance, Incline)}
-BIPED_TASK_CLASSES = {t.name: t for t in (Drop, Balance, Walk, InclineWalk, StairsWalk)}
-# b2d-3link has two parameter sets (Tables 6.7 and 6.16): walks use the walking one
-DEFAULT_VARIANTS = {("b2d-3link", task): "walk" for task in ("walk", "incline", "stairs")}
-DEFAULT_VARIANTS.update({("b2d-3link", task): "balance" for task in ("drop", "balance")})
+TASK_CLASSES: dict[str, type[Task]] = {t.__name__: t for t in (Drop, Balance, Incline, Walk, InclineWalk, StairsWalk)}
+# every body with tasks, and its task names in the record's order
+BODY_TASKS: dict[str, tuple[str, ...]] = {key: tuple(r.tasks) for key, r in RECORDS.items() if r.tasks}
 
 
 def task_class(body: str, task: str) -> type[Task]:
-    """The task class that ``task`` names on ``body``."""
-    if body not in BODY_TASKS:
-        raise ValueError(f"body must be one of {sorted(BODY_TASKS)}, got {body!r}")
-    if task not in BODY_TASKS[body]:
-        raise ValueError(f"task must be one of {list(BODY_TASKS[body])} for body {body!r}, got {task!r}")
-    classes = BIPED_TASK_CLASSES if body.startswith("b") else MONOPED_TASK_CLASSES
-    return classes[task]
+    """The task class that ``task`` names on ``body`` (a monoped's incline is a drop onto the slope,
+    a biped's a walk on it: 6.1, 6.3.4)."""
+    tasks = record(body).tasks
+    if task not in tasks:
+        allowed = list(tasks) or "none yet (the body has no environments)"
+        raise ValueError(f"task must be one of {allowed} for body {body!r}, got {task!r}")
+    return TASK_CLASSES[tasks[task]]
+
+
+def task_variant(body: str, task: str) -> str | None:
+    """The parameter set ``task`` runs on for ``body`` (b2d-3link walks on Table 6.16's)."""
+    return record(body).task_variants.get(task)
 
 
 def body_id_name(body: str) -> str:
@@ -78,10 +69,7 @@ def register_all() -> None:
 
 def make(body: str, task: str, **kwargs) -> gym.Env:
     """``gym.make`` of ``body`` on ``task`` without spelling the id."""
-    if body not in BODIES:
-        raise ValueError(f"body must be one of {sorted(BODIES)}, got {body!r}")
-    if task not in BODY_TASKS[body]:
-        raise ValueError(f"task must be one of {list(BODY_TASKS[body])} for body {body!r}, got {task!r}")
+    task_class(body, task)  # a clear error for an unknown body or task
     register_all()
     return gym.make(env_id(body, task), **kwargs)
 
@@ -90,4 +78,3 @@ def make_id(env_id: str, **kwargs) -> gym.Env:
     """``gym.make(env_id)`` that registers the suite first (for subprocess workers)."""
     register_all()
     return gym.make(env_id, **kwargs)
-

@@ -32,9 +32,10 @@ import numpy as np
 
 from bipeds.envs import posture
 from bipeds.envs.rewards import tolerance
-from bipeds.envs.scenarios import THESIS_BALANCES, THESIS_DROPS
 from bipeds.envs.terrain import checked_range
+from bipeds.urdf.bodies import RECORDS, record
 from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS
+from bipeds.urdf.poses import free_leg_pose, level_extensions
 
 REWARD_WEIGHTS = {"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15}
 PUSH_DURATION = 0.1  # s over which a push impulse is spread
@@ -71,10 +72,17 @@ class Task:
 
     name = ""
     scenarios: tuple[str, ...] = ()
+    walks = False  # a walk on its terrain (the walking state machine's task), or a landing and balance
+    reference = "balance"  # the reference policy family: "balance" (landing + LQR) or "walking"
     duration = 5.0  # s, the registered time limit
     default_slope_deg = 0.0
     reward_weights = REWARD_WEIGHTS
     body_goal = math.pi / 2  # rad, the body link's balanced angle (posture.assess): upright
+
+    @classmethod
+    def named_scenarios(cls, body) -> tuple[str, ...]:
+        """The named (unrandomised) scenarios of the task on ``body`` (a record), the thesis' first."""
+        return ("still",)
 
     def bind(self, params) -> None:
         """Check the task's parameters against the body it will run on."""
@@ -135,19 +143,15 @@ class Task:
         return Task._place(body, terrain, q, qd, -body.total_mass * GRAVITY / (PAD_STIFFNESS * bearing))
 
 
-def level_extensions(params) -> dict[str, float]:
-    """Extensions that make every leg of an extension biped as long as their mean
-    (Table 6.7's legs are 1.2 m and 1.0 m: on both feet they stand at 1.1 m)."""
-    legs = {s.name: params.segment(s.parent).length for s in params.segments if s.kind == "prismatic"}
-    mean = sum(legs.values()) / len(legs) if legs else 0.0
-    return {name: mean - length for name, length in legs.items()}
-
-
 class Drop(Task):
     """Released in the air; lands and must hold a balanced posture (6.1)."""
 
     name = "drop"
     scenarios = ("random", "thesis", "still")
+
+    @classmethod
+    def named_scenarios(cls, body) -> tuple[str, ...]:
+        return ("thesis", "still")
 
     def __init__(self, scenario: str = "random", drop_height=(0.05, 0.5), vx_range=(-1.0, 1.0),
                  vz_range=(-1.0, 2.0), reset_noise_scale: float = 0.1):
@@ -157,7 +161,7 @@ class Drop(Task):
         self.vz_range = checked_range("vz_range", vz_range, -5.0, 6.0)
 
     def initial_state(self, body, terrain, rng):
-        thesis = THESIS_DROPS[body.params.key]
+        thesis = record(body.params.key).drop
         if self.scenario == "random":
             q = body.joint_vector(0.0, 3.0, {}, extensions=level_extensions(body.params))
             revolute = np.flatnonzero(body.revolute_mask)
@@ -180,34 +184,12 @@ class Incline(Drop):
     default_slope_deg = 5.0
 
 
-FREE_LEG_LIFT = 0.5  # rad the lifted leg's thigh swings forward and its shank back (single support)
-FREE_EXTENSION = -0.15  # m the lifted leg of an extension biped retracts (single support)
-
-
-def free_leg_pose(params, side: str = "right") -> tuple[dict, dict]:
-    """Absolute angles and extensions of a biped's lifted ``side`` leg (single support);
-    a body's own ``single_support_pose`` where it has one (bf2d-3link: eq 5.26's goals)."""
-    if params.single_support_pose:
-        return dict(params.single_support_pose), {}
-    angles, extensions = {}, {}
-    for seg in params.segments:
-        if not seg.name.startswith(side + "_"):
-            continue
-        if seg.kind == "prismatic":
-            extensions[seg.name] = FREE_EXTENSION
-        elif seg.name.endswith("_thigh") or (seg.name.endswith("_leg") and not extensions):
-            angles[seg.name] = seg.angle + FREE_LEG_LIFT * (0.5 if seg.name.endswith("_leg") else 1.0)
-        elif seg.name.endswith("_shank"):
-            angles[seg.name] = seg.angle - FREE_LEG_LIFT
-    return angles, extensions
-
-
 def thesis_balance_state(body, angles: dict) -> tuple[np.ndarray, np.ndarray]:
     """The joint state of a thesis balancing test case: the one-leg equilibrium (``angles`` with
     the stance leg leaned until the centre of mass is over its foot, eq 5.26) plus the table's
     offsets and rates, the stance foot at rest."""
     params, kin = body.params, body.kinematics
-    _, offsets = THESIS_BALANCES[params.key]
+    offsets = record(params.key).balance_case.offsets
     pin = params.pin_point()
     angles = dict(angles)
     angles[pin[0]] += kin.balancing_lean(angles, (pin[0],), pin)
@@ -231,6 +213,10 @@ class Balance(Task):
     name = "balance"
     scenarios = ("random", "still", "thesis")  # thesis: the test case of a body that has one (Table 6.14)
 
+    @classmethod
+    def named_scenarios(cls, body) -> tuple[str, ...]:
+        return ("still", "thesis") if body.balance_case else ("still",)
+
     def __init__(self, scenario: str = "random", push_impulse=(0.1, 0.4), push_time=(1.0, 2.0),
                  reset_noise_scale: float = 0.01, support: str | None = None):
         super().__init__(scenario, reset_noise_scale)
@@ -251,9 +237,10 @@ class Balance(Task):
             raise ValueError(f"support: {params.key} balances on one leg (6.2.4); leave support unset or 'single'")
         if self.support == "single":  # a body's own one-leg equilibrium may tilt it (eq 5.26)
             self.body_goal = dict(params.single_support_pose).get("torso", math.pi / 2)
-        if self.scenario == "thesis" and params.key not in THESIS_BALANCES:
+        if self.scenario == "thesis" and record(params.key).balance_case is None:
             raise ValueError(f"scenario 'thesis': the thesis gives a balancing test case only for "
-                             f"{sorted(THESIS_BALANCES)}, not {params.key}; use 'random' or 'still'")
+                             f"{sorted(k for k, r in RECORDS.items() if r.balance_case)}, not {params.key}; "
+                             "use 'random' or 'still'")
 
     def initial_state(self, body, terrain, rng):
         if self.support == "double":

@@ -32,8 +32,9 @@ import numpy as np
 
 from bipeds.envs.gait import GaitTracker
 from bipeds.envs.rewards import tolerance
-from bipeds.envs.tasks import Task, level_extensions
+from bipeds.envs.tasks import Task
 from bipeds.envs.terrain import Stairs, checked_range
+from bipeds.urdf.poses import level_extensions
 
 SPEED_RANGE = (0.1, 1.5)  # m/s, allowed commanded speeds
 STARTUP_TIME = 2.0  # s from standing before the speed is measured
@@ -47,6 +48,8 @@ class Walk(Task):
 
     name = "walk"
     scenarios = ("random", "still")
+    walks = True
+    reference = "walking"
     duration = 12.0
     reward_weights = WALK_REWARD_WEIGHTS
 

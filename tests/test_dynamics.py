@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from bipeds.baselines.dynamics import BodyDynamics, ComputedTorque, Demand
-from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.urdf.parameters import GRAVITY, body_parameters
+from bipeds.baselines.computed_torque import ComputedTorque, Demand
+from bipeds.urdf.dynamics import BodyDynamics
+from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.bodies import body_parameters
+from bipeds.urdf.parameters import GRAVITY
 
 
 @pytest.fixture(params=["b2d-5link", "b2d-7link", "m2d-3link"])

@@ -136,7 +136,7 @@ def test_walk_success_is_judged_on_arrival(early_speed, later_speed):
     from types import SimpleNamespace
 
     from bipeds.envs.walking import STARTUP_TIME, Walk
-    from bipeds.urdf.parameters import body_parameters
+    from bipeds.urdf.bodies import body_parameters
 
     task = Walk(target_speed=0.5, distance=3.0)
     params = body_parameters("b2d-5link")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from bipeds.baselines import balance_gains
-from bipeds.urdf.parameters import BODIES
+from bipeds.urdf.bodies import BODIES
 
 # printed in 6.1.1 and 6.1.2 (the thesis' torque is on the upper link, ours on the
 # lower one, so the signs are opposite; rows and columns are in the same order)

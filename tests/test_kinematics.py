@@ -5,7 +5,7 @@ import pybullet as p
 import pytest
 
 import bipeds
-from bipeds.envs.kinematics import PlanarKinematics
+from bipeds.urdf.kinematics import PlanarKinematics
 
 
 @pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])

@@ -8,7 +8,8 @@ import pytest
 from pybullet_utils import bullet_client
 
 from bipeds.urdf.generate import body_urdf, urdf_path
-from bipeds.urdf.parameters import BODIES, GRAVITY, PAD_STIFFNESS, all_parameter_sets
+from bipeds.urdf.bodies import BODIES, all_parameter_sets
+from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS, BodyParameters
 
 _KNEE_LEG = {"thigh": (0.5, 0.5), "shank": (0.5, 0.5)}
 _FOOT = {"foot": (0.2, 0.3)}
@@ -30,7 +31,7 @@ THESIS_TABLES = {
     "b2d-7link": {"torso": (2.0, 2.0), **_legs(**_KNEE_LEG, **_FOOT)},
     "bf2d-3link": {"torso": (2.0, 2.0), "left_leg": (0.5, 1.0), "right_leg": (0.5, 0.5)},  # Table 6.13
 }
-SETS = {body.name: body for body in all_parameter_sets()}
+SETS = {body.name: body for body in all_parameter_sets() if isinstance(body, BodyParameters)}  # planar; test_dh: spatial
 
 
 def test_every_parameter_set_has_its_thesis_table():
@@ -88,7 +89,7 @@ def test_leg_length_is_hip_to_ground():
     ("b2d-3link", "balance", 1.2), ("b2d-3link", "walk", 0.5),  # Tables 6.7, 6.16: the left leg
     ("b2d-5link", None, 1.0), ("b2d-7link", None, 1.0), ("bf2d-3link", None, 1.0)])  # 6.9, 6.11, 6.13
 def test_leg_length_sums_the_tables_hanging_links(key, variant, length):
-    from bipeds.urdf.parameters import body_parameters
+    from bipeds.urdf.bodies import body_parameters
 
     assert body_parameters(key, variant).leg_length == pytest.approx(length)
 
@@ -101,3 +102,14 @@ def test_changed_parameters_are_validated():
         body.with_changes(lengths={"arm": 1.0})
     assert body.with_changes(masses={"torso": 3.0}).segment("torso").mass == 3.0
     assert math.isclose(body.segment("torso").mass, 2.0)
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in urdf_path("x").parent.glob("*.urdf")))
+def test_every_shipped_urdf_parses_in_yourdfpy(name):
+    """A second parser reads each URDF (planar and spatial) as PyBullet does: same links and joints."""
+    yourdfpy = pytest.importorskip("yourdfpy")
+    robot = yourdfpy.URDF.load(str(urdf_path(name)), build_scene_graph=True, load_meshes=False)
+    root = ET.parse(urdf_path(name)).getroot()
+    assert sorted(robot.link_map) == sorted(link.get("name") for link in root.findall("link"))
+    assert sorted(robot.joint_map) == sorted(joint.get("name") for joint in root.findall("joint"))
+    assert robot.validate()

@@ -20,15 +20,11 @@ from tqdm import tqdm
 from bipeds.baselines import balance_gains, reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
 from bipeds.envs.registry import BODY_TASKS, env_id, task_class
-from bipeds.envs.scenarios import THESIS_BALANCES
-from bipeds.envs.walking import Walk
 from bipeds.train.evaluate import evaluate, save
 from bipeds.train.gait_report import gait_section
 from bipeds.train.plots import episode_media
-from bipeds.urdf.parameters import body_parameters
+from bipeds.urdf.bodies import body_parameters, record
 
-NAMED_SCENARIOS = {"drop": ("thesis", "still"), "incline": ("thesis", "still"), "balance": ("still",),
-                   "walk": ("still",), "stairs": ("still",)}
 # the bipeds' other task settings the report also runs (default first: balance on both feet, walking
 # uphill at 5 deg, stairs down)
 BIPED_VARIANTS = {"balance": (("random, one foot", {"support": "single"}),),
@@ -70,13 +66,12 @@ WALK_SWEEPS = {
 
 def is_walk(body: str, task: str) -> bool:
     """Whether ``task`` on ``body`` is a walk (a biped's incline is one; a monoped's is a drop)."""
-    return issubclass(task_class(body, task), Walk)
+    return task_class(body, task).walks
 
 
 def named_scenarios(body: str, task: str) -> tuple[str, ...]:
     """The named scenarios the report runs once for ``task`` on ``body`` (it films the first)."""
-    named = NAMED_SCENARIOS["walk" if is_walk(body, task) else task]
-    return named + ("thesis",) if task == "balance" and body in THESIS_BALANCES else named
+    return task_class(body, task).named_scenarios(record(body))
 
 
 JOBS = [(body, task) for body, tasks in BODY_TASKS.items() for task in tasks]  # every registered (body, task)

@@ -1,8 +1,11 @@
-"""The one parameter table every body of the suite is generated from.
+"""The planar bodies' link tables in the thesis' terms, and the choices every body shares.
 
-Thesis values (masses and lengths) come from Troy (1995): Table 6.1 (m2d-2link),
-Table 6.3 (m2d-3link) and Table 6.5 (m2d-4link).  Everything the thesis does
-not give is chosen here, stated once and used everywhere (URDF, linearised
+A planar body (4.2.1-4.2.2) is a :class:`BodyParameters`: its :class:`Segment`
+rods with their masses, lengths and absolute angles at zero joint angles, and
+its pads; each body's own table sits in its record (:mod:`bipeds.urdf.bodies`),
+built from the parts below, and :mod:`bipeds.urdf.planar` turns it into the
+suite's one body description.  Everything the thesis does not give is chosen
+here, stated once and used by every body, planar and spatial (URDF, linearised
 models, controllers):
 
 * links are uniform rods: centre of mass at mid-length, inertia m l^2 / 12 about
@@ -49,6 +52,8 @@ ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
 
 UP = math.pi / 2
 DOWN = -math.pi / 2
+SIDES = ("left", "right")  # the thesis' leg 1 and leg 2
+LEG_ROLES = ("leg", "thigh", "shank")  # the rigid links of a leg that hang from the hip
 
 
 @dataclass(frozen=True)
@@ -76,6 +81,8 @@ class Segment:
     damping: float = 0.0
     kind: str = "revolute"  # or "prismatic" (kinematic leg extension)
     lateral: float = 0.0
+    role: str = ""  # body, leg, thigh, shank, foot, extension
+    side: str = ""  # left, right, or "" (a monoped's leg, the body)
 
     @property
     def inertia(self) -> float:
@@ -138,7 +145,7 @@ class BodyParameters:
     @property
     def legs(self) -> tuple[str, ...]:
         """Leg prefixes of a biped (``("left", "right")``); empty for a monoped."""
-        return tuple(side for side in SIDES if any(s.name.startswith(side + "_") for s in self.segments))
+        return tuple(side for side in SIDES if any(s.side == side for s in self.segments))
 
     def segment(self, name: str) -> Segment:
         for s in self.segments:
@@ -154,9 +161,8 @@ class BodyParameters:
     def leg_length(self) -> float:
         """Hip to ankle (or foot) of the leg, a biped's first: its rigid links that hang down (extensions at
         zero stroke, feet lying along the ground, left out)."""
-        first = self.legs[0] + "_" if self.legs else ""
-        return sum(s.length for s in self.segments if s.parent and s.kind == "revolute" and s.angle != 0.0
-                   and s.name.startswith(first))
+        first = self.legs[0] if self.legs else ""
+        return sum(s.length for s in self.segments if s.role in LEG_ROLES and s.side == first)
 
     @property
     def actuated(self) -> tuple[Segment, ...]:
@@ -196,171 +202,45 @@ class BodyParameters:
         return replace(self, segments=tuple(new[s.name] for s in self.segments))
 
 
-def _torso(mass: float, length: float) -> Segment:
-    return Segment("torso", mass, length, UP)
+def torso(mass: float, length: float) -> Segment:
+    """The body link, upright (thesis link 1)."""
+    return Segment("torso", mass, length, UP, role="body")
 
 
-M2D_2LINK = BodyParameters(
-    key="m2d-2link",
-    thesis="4.2.1, 6.1.1, Table 6.1",
-    description="planar monoped: body + leg with kinematic extension, 4 DOF",
-    segments=(
-        _torso(2.0, 2.0),
-        Segment("leg", 1.0, 1.0, DOWN, "torso", "hip", 0.0, torque_limit=250.0),
-        Segment("extension", EXTENSION_MASS, 0.0, DOWN, "leg", "leg_extension", None, kind="prismatic"),
-    ),
-    pads=(Pad("foot_pad", "extension"),),
-    pinned_at="foot_pad",
-)
-
-M2D_3LINK = BodyParameters(
-    key="m2d-3link",
-    thesis="4.2.1, 6.1.2, Table 6.3",
-    description="planar monoped: body, thigh, shank, 5 DOF",
-    segments=(
-        _torso(2.0, 2.0),
-        Segment("thigh", 0.5, 0.5, DOWN, "torso", "hip", 0.0, torque_limit=250.0, damping=0.1),
-        Segment("shank", 0.5, 0.5, DOWN, "thigh", "knee", None, torque_limit=250.0, damping=0.1),
-    ),
-    pads=(Pad("foot_pad", "shank"),),
-    pinned_at="foot_pad",
-)
-
-FOOT_HEEL = 0.1  # m, ankle-to-heel distance along the 0.3 m foot (chosen)
-FOOT_DROP = 0.04  # m, how far the sole lies below the ankle (chosen)
-
-M2D_4LINK = BodyParameters(
-    key="m2d-4link",
-    thesis="4.2.1, 6.1.3, Table 6.5",
-    description="planar monoped: body, thigh, shank, foot with heel and toe pads, 6 DOF",
-    segments=(
-        _torso(2.0, 2.0),
-        Segment("thigh", 0.5, 0.5, DOWN, "torso", "hip", 0.0, torque_limit=250.0, damping=0.1),
-        Segment("shank", 0.5, 0.5, DOWN, "thigh", "knee", None, torque_limit=250.0, damping=0.1),
-        Segment("foot", 0.2, 0.3, 0.0, "shank", "ankle", None, start=-FOOT_HEEL, torque_limit=60.0, damping=0.1),
-    ),
-    pads=(
-        Pad("heel_pad", "foot", -FOOT_HEEL, FOOT_DROP - PAD_RADIUS),
-        Pad("toe_pad", "foot", 0.3 - FOOT_HEEL, FOOT_DROP - PAD_RADIUS),
-    ),
-    pinned_at="ankle",
-)
-
-
-
-# -- planar sagittal bipeds (4.2.2): two legs hang from the same hip ------------
-# Links are named by side; the thesis numbers leg 1 "left" (links 2, 3 and foot
-# 6 of the 7-link) and leg 2 "right".  Both legs move in one plane and never
-# collide with each other (PyBullet skips self-collision unless asked).
-SIDES = ("left", "right")
-
-
-def _extension_leg(side: str, mass: float, length: float) -> tuple[Segment, ...]:
+def extension_leg(side: str, mass: float, length: float) -> tuple[Segment, ...]:
+    """A rigid leg with a kinematic extension at its end (4.2.1-4.2.2's 2- and 3-link bodies)."""
+    name = f"{side}_" if side else ""
     return (
-        Segment(f"{side}_leg", mass, length, DOWN, "torso", f"{side}_hip", 0.0, torque_limit=250.0),
-        Segment(f"{side}_extension", EXTENSION_MASS, 0.0, DOWN, f"{side}_leg", f"{side}_leg_extension", None,
-                kind="prismatic"),
+        Segment(f"{name}leg", mass, length, DOWN, "torso", f"{name}hip", 0.0, torque_limit=250.0, role="leg",
+                side=side),
+        Segment(f"{name}extension", EXTENSION_MASS, 0.0, DOWN, f"{name}leg", f"{name}leg_extension", None,
+                kind="prismatic", role="extension", side=side),
     )
 
 
-def _knee_leg(side: str, feet: bool) -> tuple[Segment, ...]:
+def knee_leg(side: str, thigh: tuple[float, float], shank: tuple[float, float],
+             foot: tuple[float, float] | None = None) -> tuple[Segment, ...]:
+    """Thigh and shank ((mass, length) each), and a foot lying forward of its ankle where given."""
+    name = f"{side}_" if side else ""
     leg = (
-        Segment(f"{side}_thigh", 0.5, 0.5, DOWN, "torso", f"{side}_hip", 0.0, torque_limit=250.0, damping=0.1),
-        Segment(f"{side}_shank", 0.5, 0.5, DOWN, f"{side}_thigh", f"{side}_knee", None, torque_limit=250.0,
-                damping=0.1),
+        Segment(f"{name}thigh", *thigh, DOWN, "torso", f"{name}hip", 0.0, torque_limit=250.0, damping=0.1,
+                role="thigh", side=side),
+        Segment(f"{name}shank", *shank, DOWN, f"{name}thigh", f"{name}knee", None, torque_limit=250.0, damping=0.1,
+                role="shank", side=side),
     )
-    if feet:
-        leg += (Segment(f"{side}_foot", 0.2, 0.3, 0.0, f"{side}_shank", f"{side}_ankle", None, start=-FOOT_HEEL,
-                        torque_limit=60.0, damping=0.1),)
+    if foot:
+        leg += (Segment(f"{name}foot", *foot, 0.0, f"{name}shank", f"{name}ankle", None, start=-FOOT_HEEL,
+                        torque_limit=60.0, damping=0.1, role="foot", side=side),)
     return leg
 
 
-def _foot_pads(side: str) -> tuple[Pad, ...]:
-    return (Pad(f"{side}_heel_pad", f"{side}_foot", -FOOT_HEEL, FOOT_DROP - PAD_RADIUS),
-            Pad(f"{side}_toe_pad", f"{side}_foot", 0.3 - FOOT_HEEL, FOOT_DROP - PAD_RADIUS))
+def foot_pads(side: str, foot_length: float) -> tuple[Pad, ...]:
+    """Heel and toe pads under a foot, the sole ``FOOT_DROP`` below the ankle."""
+    name = f"{side}_" if side else ""
+    return (Pad(f"{name}heel_pad", f"{name}foot", -FOOT_HEEL, FOOT_DROP - PAD_RADIUS),
+            Pad(f"{name}toe_pad", f"{name}foot", foot_length - FOOT_HEEL, FOOT_DROP - PAD_RADIUS))
 
 
-B2D_3LINK_BALANCE = BodyParameters(
-    key="b2d-3link",
-    thesis="4.2.2, 6.2.1, Table 6.7 (balancing set)",
-    description="planar biped: body + two unequal legs (1.2 m, 1.0 m) with kinematic extensions, 5 DOF",
-    segments=(_torso(2.0, 2.0), *_extension_leg("left", 1.0, 1.2), *_extension_leg("right", 1.0, 1.0)),
-    pads=(Pad("left_foot_pad", "left_extension"), Pad("right_foot_pad", "right_extension")),
-    pinned_at="left_foot_pad",
-    variant="balance",
-)
-
-B2D_3LINK_WALK = replace(
-    B2D_3LINK_BALANCE,
-    thesis="4.2.2, 6.3.1, Table 6.16 (walking set)",
-    description="planar biped: body + two 0.5 kg, 0.5 m legs with kinematic extensions, 5 DOF",
-    segments=(_torso(2.0, 2.0), *_extension_leg("left", 0.5, 0.5), *_extension_leg("right", 0.5, 0.5)),
-    variant="walk",
-)
-
-B2D_5LINK = BodyParameters(
-    key="b2d-5link",
-    thesis="4.2.2, 6.2.2, 6.3.2, Tables 6.9 / 6.18",
-    description="planar biped: body + two legs of thigh and shank, 7 DOF",
-    segments=(_torso(2.0, 2.0), *_knee_leg("left", False), *_knee_leg("right", False)),
-    pads=(Pad("left_foot_pad", "left_shank"), Pad("right_foot_pad", "right_shank")),
-    pinned_at="left_foot_pad",
-)
-
-B2D_7LINK = BodyParameters(
-    key="b2d-7link",
-    thesis="4.2.2, 6.2.3, 6.3.3, Tables 6.11 / 6.20",
-    description="planar biped: body + two legs of thigh, shank and foot with heel and toe pads, 9 DOF",
-    segments=(_torso(2.0, 2.0), *_knee_leg("left", True), *_knee_leg("right", True)),
-    pads=(*_foot_pads("left"), *_foot_pads("right")),
-    pinned_at="left_ankle",
-)
-
-HIP_HALF_WIDTH = 0.1  # m, each frontal hip from the pelvis centre (Fig 4.16's hip spacing is not tabled)
-FRONTAL_BODY_TILT = 0.2  # rad the pelvis line tilts, free hip up, at the equilibrium of eq 5.26 (6.2.4)
-
-BF2D_3LINK = BodyParameters(
-    key="bf2d-3link",
-    thesis="4.2.2 (Figs 4.15, 4.16), 5.10, 6.2.4, Table 6.13",
-    description="frontal-plane biped: body, a 1.0 m stance leg and a 0.5 m (retracted) free leg, 5 DOF",
-    segments=(_torso(2.0, 2.0),
-              Segment("left_leg", 0.5, 1.0, DOWN, "torso", "left_hip", 0.0, torque_limit=250.0,
-                      lateral=HIP_HALF_WIDTH),
-              Segment("right_leg", 0.5, 0.5, DOWN, "torso", "right_hip", 0.0, torque_limit=250.0,
-                      lateral=-HIP_HALF_WIDTH)),
-    pads=(Pad("left_foot_pad", "left_leg"), Pad("right_foot_pad", "right_leg")),
-    pinned_at="left_foot_pad",
-    plane="frontal",
-    # eq 5.26: body 0.2 rad (the free, right hip raised), free leg -pi/2; the stance leg starts upright
-    single_support_pose=(("torso", UP - FRONTAL_BODY_TILT), ("left_leg", DOWN), ("right_leg", DOWN)),
-)
-
-BODIES: dict[str, BodyParameters] = {b.key: b for b in (M2D_2LINK, M2D_3LINK, M2D_4LINK, B2D_3LINK_BALANCE,
-                                                        B2D_5LINK, B2D_7LINK, BF2D_3LINK)}
-# bodies shipped in more than one documented parameter set, by variant name
-VARIANTS: dict[str, dict[str, BodyParameters]] = {
-    "b2d-3link": {"balance": B2D_3LINK_BALANCE, "walk": B2D_3LINK_WALK},
-}
-
-
-def body_parameters(key: str, variant: str | None = None) -> BodyParameters:
-    """The parameter set of body ``key`` (e.g. ``"m2d-2link"``), and of its
-    ``variant`` where it has several (``b2d-3link``: ``"balance"``, Table 6.7,
-    the default, or ``"walk"``, Table 6.16)."""
-    if key not in BODIES:
-        raise ValueError(f"body must be one of {sorted(BODIES)}, got {key!r}")
-    if variant is None:
-        return BODIES[key]
-    choices = VARIANTS.get(key, {})
-    if variant not in choices:
-        allowed = sorted(choices) or "none (the body has one parameter set)"
-        raise ValueError(f"variant must be one of {allowed} for body {key!r}, got {variant!r}")
-    return choices[variant]
-
-
-def all_parameter_sets() -> list[BodyParameters]:
-    """Every shipped parameter set: each body, and each variant of those with several."""
-    out = []
-    for key, body in BODIES.items():
-        out.extend(VARIANTS[key].values() if key in VARIANTS else [body])
-    return out
+FOOT_HEEL = 0.1  # m, ankle-to-heel distance along the foot (chosen)
+FOOT_DROP = 0.04  # m, how far the sole lies below the ankle (chosen)
+HIP_HALF_WIDTH = 0.1  # m, each hip from the pelvis centre (Fig 4.16's hip spacing is not tabled)

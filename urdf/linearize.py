@@ -30,8 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bipeds.baselines.dynamics import BodyDynamics
-from bipeds.envs.kinematics import PlanarKinematics
+from bipeds.urdf.dynamics import BodyDynamics
+from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import BodyParameters
 
 STEP = 1e-5  # rad, central-difference step
@@ -69,7 +69,7 @@ def free_links(params: BodyParameters) -> tuple[str, ...]:
     """Links of a biped's free leg (not the pendulum, not a foot), from the hip down."""
     chain = pendulum_links(params)
     return tuple(s.name for s in params.segments
-                 if s.length > 0.0 and s.name not in chain and s.angle != 0.0)
+                 if s.length > 0.0 and s.name not in chain and s.role != "foot")
 
 
 def pinned_model(params: BodyParameters, free_pose: tuple = ()) -> LinearModel:

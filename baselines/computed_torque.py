@@ -1,60 +1,22 @@
-"""A body's rigid-body dynamics for model-based control (thesis 4.2: the equations of motion).
-
-``M(q) qdd + h(q, qd) = S u + J' lambda``: PyBullet computes the mass matrix
-``M`` and the bias forces ``h`` (gravity, Coriolis and centrifugal terms) on
-the body's own URDF, loaded in a private DIRECT client with the planar root
-chain (root_x, root_z, root_pitch) as its first joints, so ``q`` is ordered
-as the environment's observation (the client closes when the object is collected).
-
-:class:`ComputedTorque` inverts them: the actuator forces that give chosen
-output accelerations while the supporting foot pads stay on the ground.
+"""Computed torque on a body's dynamics (:mod:`bipeds.urdf.dynamics`): the actuator forces
+that give chosen output accelerations while the supporting foot pads stay on the ground.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as p
-from pybullet_utils import bullet_client
 
-from bipeds.envs.kinematics import PlanarKinematics
-from bipeds.urdf.generate import body_urdf
-from bipeds.urdf.parameters import GRAVITY, BodyParameters, Pad
+from bipeds.urdf.dynamics import BodyDynamics
+from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.parameters import BodyParameters, Pad
 
 FRICTION = 0.6  # traction / normal force asked of a support at most (below any mu the suite offers but 0.1-0.5)
 HARD = 10.0  # weight of the friction cap and of a passive joint's zero force against the outputs
 DAMPING = 1e-3  # weight of the penalty on every unknown: singular poses (straight knees) stay finite
 STEP = 1e-6  # s, finite-difference step of the contact drift
-
-
-class BodyDynamics:
-    """``mass_matrix(q)`` and ``bias(q, qd)`` of ``params`` (see module docstring)."""
-
-    def __init__(self, params: BodyParameters):
-        self._client = bullet_client.BulletClient(p.DIRECT)  # disconnects itself when collected
-        handle, path = tempfile.mkstemp(suffix=".urdf")
-        try:
-            with os.fdopen(handle, "w") as f:
-                f.write(body_urdf(params))
-            self._robot = self._client.loadURDF(path, useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE)
-        finally:
-            os.unlink(path)
-        self._client.setGravity(0.0, 0.0, -GRAVITY)
-        infos = [self._client.getJointInfo(self._robot, j) for j in range(self._client.getNumJoints(self._robot))]
-        self.joint_names = tuple(i[1].decode() for i in infos if i[2] != p.JOINT_FIXED)
-
-    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        return np.array(self._client.calculateMassMatrix(self._robot, [float(v) for v in q]))
-
-    def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """Generalised forces that hold the body at zero acceleration: gravity plus velocity terms."""
-        zeros = [0.0] * len(q)
-        return np.array(self._client.calculateInverseDynamics(
-            self._robot, [float(v) for v in q], [float(v) for v in qd], zeros))
 
 
 @dataclass

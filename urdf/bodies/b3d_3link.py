@@ -1,0 +1,33 @@
+"""b3d-3link: the spatial 3-link biped (4.2.4, Table 4.5, Figs 4.21-4.22; 6.4.1, Tables 6.21-6.23): a 6-DOF body
+and two 1-DOF legs with kinematic extensions and point feet, 8 DOF.
+
+Table 6.21: body 2.0 kg / 2.0 m, legs 0.5 kg / 0.5 m.  The hips' offsets L_2 and L_4 along the body's lateral
+axis are not tabled: ``HIP_HALF_WIDTH`` (the frontal bf2d-3link's).  Leg 1 hangs at +y: the left leg.
+"""
+
+from bipeds.urdf.bodies._spatial import TORSO_BASE, row
+from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
+from bipeds.urdf.parameters import HIP_HALF_WIDTH, PAD_RADIUS
+from bipeds.urdf.record import BodyRecord
+
+LEG = 0.5  # L_3, L_5, m (Table 6.21)
+
+RECORD = BodyRecord(
+    key="b3d-3link",
+    thesis="4.2.4, 6.4.1, Tables 4.5, 6.21",
+    parameters=SpatialBody(
+        key="b3d-3link",
+        thesis="4.2.4, 6.4.1, Tables 4.5, 6.21",
+        description="spatial biped: body + two 1-DOF legs with kinematic extensions, point feet, 8 DOF",
+        rows=(*TORSO_BASE,
+              row(90.0, 0.0, -HIP_HALF_WIDTH, -90.0, "left_leg", "left_hip", "sagittal_hip"),  # theta_4 - 90 deg
+              row(0.0, LEG, 0.0, 0.0, "left_leg_end"),
+              row(90.0, 0.0, HIP_HALF_WIDTH, -90.0, "right_leg", "right_hip", "sagittal_hip", parent=6),  # theta_5
+              row(0.0, LEG, 0.0, 0.0, "right_leg_end")),
+        links={"torso": SpatialLink(2.0, 2.0, "body", direction=UP),
+               "left_leg": SpatialLink(0.5, LEG, "leg", "left"), "right_leg": SpatialLink(0.5, LEG, "leg", "right")},
+        extensions=("left_leg_end", "right_leg_end"),
+        pads=(("left_foot_pad", "left_extension", (0.0, 0.0, PAD_RADIUS)),
+              ("right_foot_pad", "right_extension", (0.0, 0.0, PAD_RADIUS))),
+    ),
+)
