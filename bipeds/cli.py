@@ -25,6 +25,14 @@ def _env_kwargs(pairs: list[str]) -> dict:
 def _list(args) -> None:
     from bipeds.envs.registry import BODY_TASKS, env_id
 
+    if args.bodies:
+        from bipeds.urdf.bodies import RECORDS
+
+        for key, body in RECORDS.items():
+            model = body.models[0]
+            tasks = ",".join(body.tasks) or "-"
+            print(f"{key:16s} dof={model.dof:<3d} mount={model.mount:9s} tasks={tasks:32s} thesis {body.thesis}")
+        return
     for body, tasks in BODY_TASKS.items():
         for task in tasks:
             print(f"{env_id(body, task):32s} body={body} task={task}")
@@ -34,6 +42,10 @@ def _gains(args) -> None:
     from bipeds.baselines import balance_gains
     from bipeds.urdf.bodies import body_parameters
 
+    from bipeds.urdf.bodies import record
+
+    if record(args.body).lqr_weights is None:
+        raise ValueError(f"body {args.body!r} has no balance design yet (its record gives no LQR weights)")
     gains = balance_gains(body_parameters(args.body), args.dt)
     if args.json:
         print(json.dumps({"body": args.body, "dt": args.dt, **gains.as_dict()}, indent=2))
@@ -124,7 +136,9 @@ def _report(args) -> None:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="bipeds", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("list", help="list the registered environment ids").set_defaults(func=_list)
+    listing = sub.add_parser("list", help="list the registered environment ids")
+    listing.add_argument("--bodies", action="store_true", help="list the bodies instead: DOF, mount, tasks, thesis")
+    listing.set_defaults(func=_list)
 
     gains = sub.add_parser("gains", help="print a body's computed LQR balance gains")
     gains.add_argument("body", help="body key, e.g. m2d-2link")

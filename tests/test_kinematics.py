@@ -4,8 +4,17 @@ import numpy as np
 import pybullet as p
 import pytest
 
+from pybullet_utils import bullet_client
+
 import bipeds
-from bipeds.urdf.kinematics import PlanarKinematics
+
+from bipeds.urdf.bodies import all_parameter_sets
+from bipeds.urdf.generate import urdf_path
+from bipeds.urdf.kinematics import PlanarKinematics, TreeKinematics
+from bipeds.urdf.physics import Body
+from bipeds.urdf.record import model_of
+
+_SETS = {params.name: params for params in all_parameter_sets()}
 
 
 @pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])
@@ -47,3 +56,61 @@ def test_angular_momentum_is_conserved_in_flight():
         assert np.ptp(momenta) < 0.005 * np.max(np.abs(momenta))
     finally:
         env.close()
+
+
+def _pybullet_frames(client, robot):
+    frames = {}
+    for j in range(client.getNumJoints(robot)):
+        state = client.getLinkState(robot, j, computeForwardKinematics=1)
+        T = np.eye(4)
+        T[:3, :3] = np.array(client.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        T[:3, 3] = state[4]
+        frames[client.getJointInfo(robot, j)[12].decode()] = T
+    return frames
+
+
+@pytest.mark.parametrize("name", sorted(_SETS))
+def test_tree_kinematics_is_pybullets_in_3d_and_the_planar_kinematics_projected(name):
+    """Every link frame, the centre of mass and the pads of every body (planar and spatial) at random joint
+    values, from the body description alone, are PyBullet's; a planar body's PlanarKinematics gives the
+    same centre of mass and pads, projected onto its plane."""
+    params = _SETS[name]
+    model = model_of(params)
+    kin = TreeKinematics(model)
+    client = bullet_client.BulletClient(p.DIRECT)
+    rng = np.random.default_rng(7)
+    try:
+        floating = model.mount == "floating"
+        robot = client.loadURDF(str(urdf_path(name)), useFixedBase=not floating, flags=p.URDF_USE_INERTIA_FROM_FILE)
+        body = Body(client, params, urdf_path(name))
+        client.removeBody(robot)
+        q = rng.uniform(-0.6, 0.6, len(kin.joint_names))
+        base = np.eye(4)
+        if floating:
+            base[:3, 3] = (0.3, -0.2, 1.5)
+            state_q = np.concatenate([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], q])
+            body.set_state(state_q, np.zeros(len(state_q) - 1))
+            com_local = client.getDynamicsInfo(body.id, -1)[3]  # the base's centre of mass in its frame
+            client.resetBasePositionAndOrientation(body.id, (base[:3, 3] + com_local).tolist(), (0, 0, 0, 1))
+        else:
+            body.set_state(q, np.zeros_like(q))
+        frames = kin.frames(dict(zip(body.joint_names, q)), base)  # PyBullet orders joints by its own tree walk
+        pybullet = _pybullet_frames(client, body.id)
+        for link, T in pybullet.items():
+            np.testing.assert_allclose(frames[link], T, atol=1e-6, err_msg=f"{name}: {link}")
+        reading = body.read(-1)
+        np.testing.assert_allclose(kin.center_of_mass(frames), reading.com_3d, atol=1e-6)
+        np.testing.assert_allclose(kin.pad_positions(frames), reading.pad_positions_3d, atol=1e-6)
+        if not floating:
+            a = body.plane_axis
+            np.testing.assert_allclose(reading.com, reading.com_3d[[a, 2]])
+            planar = PlanarKinematics(params, body.joint_names)
+            com, _ = planar.center_of_mass(q, np.zeros_like(q))
+            np.testing.assert_allclose(com, kin.center_of_mass(frames)[[a, 2]], atol=1e-12)
+            plane_frames = planar.frames(q)
+            for pad, position in zip(params.pads, kin.pad_positions(frames)):
+                along, below = params.pad_center(pad)
+                np.testing.assert_allclose(planar.point(plane_frames, pad.parent, along, below)[:2], position[[a, 2]],
+                                           atol=1e-12)
+    finally:
+        client.disconnect()

@@ -28,15 +28,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bipeds.urdf.model import BodyModel, Inertial, Joint, Link, Shape
-from bipeds.urdf.parameters import (EXTENSION_MASS, FOOT_DROP, FOOT_HEEL, PAD_RADIUS, ROD_RADIUS)
+from bipeds.urdf.parameters import (ANKLE_MARGIN, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_MASS, EXTENSION_RANGE,
+                                     FOOT_DROP, FOOT_HEEL, PAD_COLOUR, PAD_RADIUS, ROD_RADIUS, SIDE_COLOURS)
 
 BASE_ROWS = 6  # rows 1-3 translate the base, rows 4-6 turn it
-DRAW_RADIUS = 0.05  # m, drawn rods (as the planar bodies')
-COLLISION_MARGIN = 0.12  # m of a leg's distal end without collision geometry: a compliant pad sinks this deep
-ANKLE_MARGIN = 0.08  # m of a shank above its ankle without collision geometry
-EXTENSION_TRAVEL = 0.2  # m the kinematic extension retracts below zero (EXTENSION_RANGE[0] of the planar ones)
-SIDE_COLOURS = {"left": "0.35 0.45 0.75 1", "right": "0.75 0.55 0.3 1", "": "0.35 0.45 0.75 1"}
-PAD_COLOUR = "0.85 0.3 0.2 1"
 UP, FORWARD = (0.0, 0.0, 1.0), (1.0, 0.0, 0.0)
 
 
@@ -216,7 +211,7 @@ class SpatialBody:
         extension meet the ground there, and at an ankle the foot's pads meet a tread's edge."""
         distal = self._distal(name, children)
         if any(end in self.extensions for end in distal):
-            return COLLISION_MARGIN + EXTENSION_TRAVEL
+            return COLLISION_MARGIN - EXTENSION_RANGE[0]  # the pad retracts into the leg
         if any(pad_link in (name, *distal) for _, pad_link, _ in self.pads):
             return COLLISION_MARGIN
         if any(child in self.links and self.links[child].role == "foot" for child in distal):

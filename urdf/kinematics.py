@@ -1,10 +1,17 @@
-"""Planar forward kinematics from the parameter table alone.
+"""Forward kinematics from a body's description alone (no simulator).
 
 Model-based controllers sense only through the observation (the joint vector
-``q`` and its rate ``qd``); this turns them into the thesis' quantities: the
-absolute link angles (3.1), the composite centre of mass and its velocity
-(4.2.1, "Composite body properties") and points on the links (foot pads, the
-pinned point of 5.8).
+``q`` and its rate ``qd``); this turns them into the body's geometry.
+
+* :class:`TreeKinematics`: any body of :mod:`bipeds.urdf.model`, any mount, in
+  3D: every link's world frame, the composite centre of mass (4.2.1,
+  "Composite body properties") and the pads' centres.
+* :class:`PlanarKinematics`: a planar body in the thesis' own quantities, the
+  absolute link angles (3.1), the centre of mass and its velocity and points on
+  the links (foot pads, the pinned point of 5.8), as (x, z) in its plane; its
+  positions are :class:`TreeKinematics`' projected onto that plane (tested),
+  computed in the plane's angles because the planar controllers run on them
+  every control step.
 """
 
 from __future__ import annotations
@@ -14,7 +21,65 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
+from bipeds.urdf.model import BodyModel, Joint
 from bipeds.urdf.parameters import BodyParameters
+
+
+def _rotation(axis, angle: float) -> np.ndarray:
+    """Rodrigues' rotation about unit ``axis``."""
+    x, y, z = axis
+    c, s = math.cos(angle), math.sin(angle)
+    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return np.eye(3) + s * K + (1.0 - c) * K @ K
+
+
+def _origin(joint: Joint) -> np.ndarray:
+    """The joint frame in its parent's frame: URDF ``xyz`` then ``rpy`` (R = Rz(yaw) Ry(pitch) Rx(roll))."""
+    T = np.eye(4)
+    if joint.rpy is not None:
+        roll, pitch, yaw = joint.rpy
+        T[:3, :3] = _rotation((0, 0, 1), yaw) @ _rotation((0, 1, 0), pitch) @ _rotation((1, 0, 0), roll)
+    T[:3, 3] = joint.xyz
+    return T
+
+
+class TreeKinematics:
+    """World frames of every link of ``model`` from its joint values (``joint_names`` order: the
+    model's movable joints, a planar mount's root chain first) and, for a floating body, the base
+    frame's pose."""
+
+    def __init__(self, model: BodyModel):
+        self.model = model
+        self.joint_names = tuple(j.name for j in model.movable_joints)
+        self._origins = {link.name: _origin(link.joint) for link in model.links if link.joint is not None}
+        masses = [(link.name, link.inertial) for link in model.links if link.inertial and link.inertial.mass > 0]
+        self._masses = [(name, inertial.mass, np.array([*inertial.com, 1.0])) for name, inertial in masses]
+        self.total_mass = sum(m for _, m, _ in self._masses)
+
+    def frames(self, q, base: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """4x4 world transform of every link frame for joint values ``q`` (array or name -> value)."""
+        values = q if isinstance(q, dict) else dict(zip(self.joint_names, q))
+        out = {}
+        for link in self.model.links:
+            joint = link.joint
+            if joint is None:
+                out[link.name] = np.eye(4) if base is None else np.asarray(base, float)
+                continue
+            motion = np.eye(4)
+            if joint.kind == "revolute":
+                motion[:3, :3] = _rotation(joint.axis, values.get(joint.name, 0.0))
+            elif joint.kind == "prismatic":
+                motion[:3, 3] = np.asarray(joint.axis) * values.get(joint.name, 0.0)
+            out[link.name] = out[joint.parent] @ self._origins[link.name] @ motion
+        return out
+
+    def center_of_mass(self, frames: dict[str, np.ndarray]) -> np.ndarray:
+        """The composite centre of mass (world, m) of a pose's ``frames``."""
+        return sum(m * (frames[name] @ com)[:3] for name, m, com in self._masses) / self.total_mass
+
+    def pad_positions(self, frames: dict[str, np.ndarray]) -> np.ndarray:
+        """World centre of each pad (the model's pad order), one row each."""
+        return np.array([frames[pad.name][:3, 3] for pad in self.model.pads])
 
 
 class PlanarKinematics:

@@ -49,6 +49,11 @@ PAD_STIFFNESS = 5000.0  # N/m, pad contact stiffness (6 mm static deflection for
 PAD_DAMPING = 300.0  # N s/m, pad contact damping
 PAD_INTEGRAL_GAIN = 25000.0  # N/(m s), the thesis pad's integral on its slip (4.3): k / k_i = 0.2 s
 ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
+DRAW_RADIUS = 0.05  # m, radius of the drawn rods (drawing only)
+COLLISION_MARGIN = 0.12  # m kept free at a leg's distal end: a compliant pad sinks this deep on a hard landing
+ANKLE_MARGIN = 0.08  # m of a shank above its ankle without collision geometry
+SIDE_COLOURS = {"left": "0.35 0.45 0.75 1", "right": "0.75 0.55 0.3 1", "": "0.35 0.45 0.75 1"}  # legs told apart
+PAD_COLOUR = "0.85 0.3 0.2 1"
 
 UP = math.pi / 2
 DOWN = -math.pi / 2

@@ -11,13 +11,9 @@ from __future__ import annotations
 import math
 
 from bipeds.urdf.model import PITCH_AXIS, BodyModel, Inertial, Joint, Link, Shape, mount_links, root_joint
-from bipeds.urdf.parameters import EXTENSION_RANGE, ROD_RADIUS, BodyParameters, Segment
+from bipeds.urdf.parameters import (ANKLE_MARGIN, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_RANGE, PAD_COLOUR,
+                                     ROD_RADIUS, SIDE_COLOURS, BodyParameters, Segment)
 
-DRAW_RADIUS = 0.05  # m, radius of the drawn rods (drawing only)
-COLLISION_MARGIN = 0.12  # m kept free at a leg's distal end: a compliant pad sinks this deep on a hard landing
-ANKLE_MARGIN = 0.08  # m of a shank above its ankle without collision geometry
-SIDE_COLOURS = {"left": "0.35 0.45 0.75 1", "right": "0.75 0.55 0.3 1"}  # a biped's legs, told apart
-PAD_COLOUR = "0.85 0.3 0.2 1"
 JOINT_ROLES = {"hip": "sagittal_hip", "knee": "knee", "ankle": "ankle", "leg_extension": "extension"}
 
 
@@ -76,7 +72,7 @@ def planar_model(body: BodyParameters) -> BodyModel:
     collision), then its spherical pads on fixed mounts."""
     links = list(mount_links(body.plane, body.segments[0].name))
     for seg in body.segments:
-        colour = SIDE_COLOURS.get(seg.side, SIDE_COLOURS["left"])
+        colour = SIDE_COLOURS[seg.side]
         collisions = () if seg.role == "foot" else _rod(seg, seg.start, _collision_end(body, seg), ROD_RADIUS * 0.5, None)
         joint = root_joint(body.plane) if seg.parent is None else _segment_joint(body, seg)
         links.append(Link(seg.name, _rod_inertial(seg), _rod(seg, seg.start, seg.end, DRAW_RADIUS, colour),

@@ -84,8 +84,6 @@ class BodyRecord:
     for, ``task_variants`` a task to the variant it runs on.
     """
 
-    key: str
-    thesis: str
     parameters: BodyParameters | object
     tasks: dict = field(default_factory=dict)
     variants: dict = field(default_factory=dict)
@@ -95,6 +93,15 @@ class BodyRecord:
     lqr_weights: LqrWeights | None = None
     matching_monoped: str | None = None
     walking: WalkingTuning = WalkingTuning()
+
+    @property
+    def key(self) -> str:
+        return self.parameters.key
+
+    @property
+    def thesis(self) -> str:
+        """Where the thesis describes the body (its default table's sections and tables)."""
+        return self.parameters.thesis
 
     @property
     def parameter_sets(self) -> tuple:

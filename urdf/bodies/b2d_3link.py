@@ -29,8 +29,6 @@ WALK = replace(
 )
 
 RECORD = BodyRecord(
-    key="b2d-3link",
-    thesis="4.2.2, 6.2.1, 6.3.1, Tables 6.7 / 6.16",
     parameters=BALANCE,
     variants={"balance": BALANCE, "walk": WALK},
     tasks=SAGITTAL_BIPED_TASKS,

@@ -7,8 +7,6 @@ FIVE_LINK_ORDER = ("torso", "left_thigh", "left_shank", "right_thigh", "right_sh
 FIVE_LINK_Q = (50.0, 10.0, 50.0, 5.0, 50.0, 5.0, 100.0, 10.0, 50.0, 5.0)  # 6.2.2
 
 RECORD = BodyRecord(
-    key="b2d-5link",
-    thesis="4.2.2, 6.2.2, 6.3.2, Tables 6.9 / 6.18",
     # Tables 6.9 / 6.18: body 2.0 kg / 2.0 m, thighs and shanks 0.5 kg / 0.5 m
     parameters=BodyParameters(
         key="b2d-5link",

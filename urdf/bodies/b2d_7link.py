@@ -6,8 +6,6 @@ from bipeds.urdf.parameters import BodyParameters, foot_pads, knee_leg, torso
 from bipeds.urdf.record import SAGITTAL_BIPED_TASKS, BodyRecord, InitialCondition, LqrWeights
 
 RECORD = BodyRecord(
-    key="b2d-7link",
-    thesis="4.2.2, 6.2.3, 6.3.3, Tables 6.11 / 6.20",
     # Tables 6.11 / 6.20: body 2.0 kg / 2.0 m, thighs and shanks 0.5 kg / 0.5 m, feet 0.2 kg / 0.3 m
     parameters=BodyParameters(
         key="b2d-7link",

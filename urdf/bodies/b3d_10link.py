@@ -29,8 +29,6 @@ def arm(side: str, lateral: float) -> tuple:
 
 
 RECORD = BodyRecord(
-    key="b3d-10link",
-    thesis="6.5.2, Fig 6.65 (defined here on Table 4.10)",
     parameters=SpatialBody(
         key="b3d-10link",
         thesis="6.5.2, Fig 6.65 (defined here on Table 4.10)",

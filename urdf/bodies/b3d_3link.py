@@ -11,10 +11,12 @@ from bipeds.urdf.parameters import HIP_HALF_WIDTH, PAD_RADIUS
 from bipeds.urdf.record import BodyRecord
 
 LEG = 0.5  # L_3, L_5, m (Table 6.21)
+LINKS = {"torso": SpatialLink(2.0, 2.0, "body", direction=UP),
+         "left_leg": SpatialLink(0.5, LEG, "leg", "left"), "right_leg": SpatialLink(0.5, LEG, "leg", "right")}
+EXTENSIONS = ("left_leg_end", "right_leg_end")
+PADS = tuple((f"{side}_foot_pad", f"{side}_extension", (0.0, 0.0, PAD_RADIUS)) for side in ("left", "right"))
 
 RECORD = BodyRecord(
-    key="b3d-3link",
-    thesis="4.2.4, 6.4.1, Tables 4.5, 6.21",
     parameters=SpatialBody(
         key="b3d-3link",
         thesis="4.2.4, 6.4.1, Tables 4.5, 6.21",
@@ -24,10 +26,8 @@ RECORD = BodyRecord(
               row(0.0, LEG, 0.0, 0.0, "left_leg_end"),
               row(90.0, 0.0, HIP_HALF_WIDTH, -90.0, "right_leg", "right_hip", "sagittal_hip", parent=6),  # theta_5
               row(0.0, LEG, 0.0, 0.0, "right_leg_end")),
-        links={"torso": SpatialLink(2.0, 2.0, "body", direction=UP),
-               "left_leg": SpatialLink(0.5, LEG, "leg", "left"), "right_leg": SpatialLink(0.5, LEG, "leg", "right")},
-        extensions=("left_leg_end", "right_leg_end"),
-        pads=(("left_foot_pad", "left_extension", (0.0, 0.0, PAD_RADIUS)),
-              ("right_foot_pad", "right_extension", (0.0, 0.0, PAD_RADIUS))),
+        links=LINKS,
+        extensions=EXTENSIONS,
+        pads=PADS,
     ),
 )

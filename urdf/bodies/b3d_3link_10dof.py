@@ -2,15 +2,12 @@
 body and two 2-DOF legs with kinematic extensions, 10 DOF.  Masses and lengths by analogy: b3d-3link's (Table 6.21)."""
 
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
-from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
-from bipeds.urdf.parameters import HIP_HALF_WIDTH, PAD_RADIUS
+from bipeds.urdf.bodies.b3d_3link import EXTENSIONS, LEG, LINKS, PADS
+from bipeds.urdf.dh import SpatialBody
+from bipeds.urdf.parameters import HIP_HALF_WIDTH
 from bipeds.urdf.record import BodyRecord
 
-LEG = 0.5  # L_3, L_5, m
-
 RECORD = BodyRecord(
-    key="b3d-3link-10dof",
-    thesis="4.2.4, Table 4.6",
     parameters=SpatialBody(
         key="b3d-3link-10dof",
         thesis="4.2.4, Table 4.6",
@@ -22,10 +19,8 @@ RECORD = BodyRecord(
               row(90.0, 0.0, HIP_HALF_WIDTH, -90.0, "right_hip_frame", "right_hip", "sagittal_hip", parent=6),
               row(90.0, 0.0, 0.0, 0.0, "right_leg", "right_frontal_hip", "frontal_hip"),  # theta_7
               row(0.0, LEG, 0.0, 0.0, "right_leg_end")),
-        links={"torso": SpatialLink(2.0, 2.0, "body", direction=UP),
-               "left_leg": SpatialLink(0.5, LEG, "leg", "left"), "right_leg": SpatialLink(0.5, LEG, "leg", "right")},
-        extensions=("left_leg_end", "right_leg_end"),
-        pads=(("left_foot_pad", "left_extension", (0.0, 0.0, PAD_RADIUS)),
-              ("right_foot_pad", "right_extension", (0.0, 0.0, PAD_RADIUS))),
+        links=LINKS,
+        extensions=EXTENSIONS,
+        pads=PADS,
     ),
 )

@@ -18,8 +18,6 @@ def leg(side: str, lateral: float, parent: int | None) -> tuple:
 
 
 RECORD = BodyRecord(
-    key="b3d-5link",
-    thesis="4.2.4, Table 4.7",
     parameters=SpatialBody(
         key="b3d-5link",
         thesis="4.2.4, Table 4.7",

@@ -19,8 +19,6 @@ def leg(side: str, lateral: float, parent: int | None) -> tuple:
 
 
 RECORD = BodyRecord(
-    key="b3d-7link",
-    thesis="4.2.4, Table 4.8",
     parameters=SpatialBody(
         key="b3d-7link",
         thesis="4.2.4, Table 4.8",

@@ -34,8 +34,6 @@ def links(feet: str = "foot") -> dict:
 
 
 RECORD = BodyRecord(
-    key="b3d-8link",
-    thesis="4.2.4, Table 4.9",
     parameters=SpatialBody(
         key="b3d-8link",
         thesis="4.2.4, Table 4.9",

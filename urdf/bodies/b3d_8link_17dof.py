@@ -30,8 +30,6 @@ PADS = (*foot_pads("left", "left_foot", FOOT, corners=True), *foot_pads("right",
 PASSIVE = {f"{side}_frontal_ankle": FRONTAL_ANKLE for side in ("left", "right")}
 
 RECORD = BodyRecord(
-    key="b3d-8link-17dof",
-    thesis="4.2.4, Table 4.10",
     parameters=SpatialBody(
         key="b3d-8link-17dof",
         thesis="4.2.4, Table 4.10",

@@ -7,8 +7,6 @@ from bipeds.urdf.record import BalanceCase, BodyRecord, LqrWeights
 FRONTAL_BODY_TILT = 0.2  # rad the pelvis line tilts, free hip up, at the equilibrium of eq 5.26 (6.2.4)
 
 RECORD = BodyRecord(
-    key="bf2d-3link",
-    thesis="4.2.2 (Figs 4.15, 4.16), 5.10, 6.2.4, Table 6.13",
     # Table 6.13: body 2.0 kg / 2.0 m, stance leg 0.5 kg / 1.0 m, free leg 0.5 kg / 0.5 m
     parameters=BodyParameters(
         key="bf2d-3link",

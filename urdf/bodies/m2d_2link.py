@@ -4,8 +4,6 @@ from bipeds.urdf.parameters import BodyParameters, Pad, extension_leg, torso
 from bipeds.urdf.record import MONOPED_TASKS, BodyRecord, InitialCondition, LqrWeights
 
 RECORD = BodyRecord(
-    key="m2d-2link",
-    thesis="4.2.1, 6.1.1, Table 6.1",
     # Table 6.1: body 2.0 kg / 2.0 m, leg 1.0 kg / 1.0 m
     parameters=BodyParameters(
         key="m2d-2link",

@@ -4,8 +4,6 @@ from bipeds.urdf.parameters import BodyParameters, Pad, knee_leg, torso
 from bipeds.urdf.record import MONOPED_TASKS, BodyRecord, InitialCondition, LqrWeights
 
 RECORD = BodyRecord(
-    key="m2d-3link",
-    thesis="4.2.1, 6.1.2, Table 6.3",
     # Table 6.3: body 2.0 kg / 2.0 m, thigh and shank 0.5 kg / 0.5 m
     parameters=BodyParameters(
         key="m2d-3link",

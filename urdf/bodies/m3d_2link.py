@@ -9,8 +9,6 @@ from bipeds.urdf.record import BodyRecord
 LEG = 1.0  # L_2, m (Table 6.1)
 
 RECORD = BodyRecord(
-    key="m3d-2link",
-    thesis="4.2.3, Table 4.2",
     parameters=SpatialBody(
         key="m3d-2link",
         thesis="4.2.3, Table 4.2",

@@ -9,8 +9,6 @@ from bipeds.urdf.record import BodyRecord
 THIGH, SHANK = 0.5, 0.5  # L_2, L_3, m (Table 6.3)
 
 RECORD = BodyRecord(
-    key="m3d-3link",
-    thesis="4.2.3, Table 4.3",
     parameters=SpatialBody(
         key="m3d-3link",
         thesis="4.2.3, Table 4.3",

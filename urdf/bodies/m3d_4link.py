@@ -15,8 +15,6 @@ ROWS = (*TORSO_BASE,
         row(0.0, SHANK, 0.0, 0.0, "foot", "ankle", "ankle"))  # theta_7
 
 RECORD = BodyRecord(
-    key="m3d-4link",
-    thesis="4.2.3, Table 4.4",
     parameters=SpatialBody(
         key="m3d-4link",
         thesis="4.2.3, Table 4.4",
