@@ -183,3 +183,42 @@ def test_passive_frontal_ankles_have_springs_and_no_torque():
         ankles = [j for j in RECORDS[key].models[0].joints if j.role == "frontal_ankle"]
         assert len(ankles) == 2
         assert all(j.passive and j.stiffness > 0 and j.damping > 0 and j.torque_limit == 0 for j in ankles)
+
+
+@pytest.mark.parametrize("key", ["m3d-4link", "b3d-7link", "b3d-8link", "b3d-8link-17dof", "b3d-10link"])
+def test_footed_spatial_bodies_stand_on_their_pads(key):
+    """Upright (the base turned by the table's rest rotation) with every joint servoed at zero, a footed
+    body stands on its pads: their 3D ground forces carry its weight, push it nowhere sideways, and no
+    other link touches the ground."""
+    from scipy.spatial.transform import Rotation
+
+    from bipeds.urdf.parameters import GRAVITY, PAD_DAMPING, PAD_STIFFNESS
+    from bipeds.urdf.physics import Body
+
+    body = RECORDS[key].parameters
+    client = bullet_client.BulletClient(p.DIRECT)
+    try:
+        client.setGravity(0.0, 0.0, -GRAVITY)
+        ground = client.createMultiBody(0, client.createCollisionShape(p.GEOM_PLANE))
+        robot = Body(client, body, urdf_path(key))
+        for link in robot.pad_links:
+            client.changeDynamics(robot.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
+        n = len(robot.movable)
+        q = np.zeros(7 + n)
+        q[2], q[3:7] = 5.0, Rotation.from_matrix(body.rest_rotation).as_quat()
+        robot.set_state(q, np.zeros(6 + n))
+        q[2] -= robot.pad_clearances(lambda x: 0.0).min() + 1e-3
+        robot.set_state(q, np.zeros(6 + n))
+        client.setJointMotorControlArray(robot.id, robot.movable, p.POSITION_CONTROL, targetPositions=[0.0] * n,
+                                         forces=[500.0] * n)
+        for _ in range(480):
+            client.stepSimulation()
+        reading = robot.read(ground)
+        weight = robot.total_mass * GRAVITY
+        total = reading.pad_forces_3d.sum(axis=0)
+        assert reading.pad_contact.all() and not reading.touching_links
+        assert total[2] == pytest.approx(weight, rel=0.01)
+        assert np.hypot(total[0], total[1]) < 0.01 * weight
+        np.testing.assert_allclose(reading.pad_forces, reading.pad_forces_3d[:, [0, 2]])
+    finally:
+        client.disconnect()

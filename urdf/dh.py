@@ -133,6 +133,13 @@ class SpatialBody:
             out[row.frame] = world[i]
         return out
 
+    @property
+    def rest_rotation(self) -> np.ndarray:
+        """World rotation of the base frame (frame 6) when the base's rotations theta_1-theta_3 are zero:
+        the identity for Tables 4.2-4.8, a turn for Tables 4.9-4.10 (their frame 6 has x up); a body
+        stands upright in PyBullet with its base turned by it."""
+        return self.frames()[self.rows[BASE_ROWS - 1].frame][:3, :3]
+
     def model(self) -> BodyModel:
         """The body description: frame 6 the floating base, each later row a joint."""
         zero = self.frames()
