@@ -12,14 +12,24 @@ def reference_policy(env):
     walk, incline and stairs."""
     base = env.unwrapped
     if not base.params.legs:
-        return MonopedReference.for_env(env)
-    if base.task.reference == "walking":
+        design, make = "the monoped's landing and pinned-foot LQR (5.6.2, 6.1)", MonopedReference.for_env
+    elif base.task.reference == "walking":
         from bipeds.baselines.walking import WalkingReference
 
-        return WalkingReference.for_env(env)
-    single = base.task.name == "balance" and base.task.support == "single"
-    policy = SingleSupportReference if single else DoubleSupportReference
-    return policy(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt)
+        design, make = "the walking state machine (5.7)", WalkingReference.for_env
+    else:
+        single = base.task.name == "balance" and base.task.support == "single"
+        design = "the one-foot LQR (5.9, 6.2)" if single else "the virtual-leg landing and LQR (6.2.1)"
+        policy = SingleSupportReference if single else DoubleSupportReference
+
+        def make(env):
+            return policy(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits,
+                          base.dt)
+    try:
+        return make(env)
+    except ValueError as error:
+        raise ValueError(f"reference_policy: {design} has no design for {base.params.name} with these "
+                         f"parameters: {error}") from None
 
 
 __all__ = ["BalanceGains", "DoubleSupportReference", "MonopedReference", "SingleSupportReference",

@@ -225,8 +225,8 @@ class WalkingReference:
         self.tuning = record(params.key).walking
         self._brake_gain = K_SPEED if self.tuning.brake_gain is None else self.tuning.brake_gain
         self._stairs_yield = STAIRS_YIELD if self.tuning.stairs_yield is None else self.tuning.stairs_yield
-        self._time = 0.0
-        self._phase = Phase()
+        self.n_actions = len(self.torque_joint_names) + len(self._extensions)
+        self.reset()
 
     def _leg(self, side: str) -> Leg:
         segs = [s for s in self.params.segments if s.side == side and s.role in LEG_ROLES]
@@ -249,16 +249,27 @@ class WalkingReference:
                    base.task.command, base.terrain.stairs)
 
     def reset(self) -> None:
+        """Every environment's walk starts again (standing, its first double support)."""
         self._time = 0.0
         self._phase = Phase()
+        self._walks = []
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        """One action per observation row; each row (a vector env's environment) walks its own state
+        machine, started again where ``episode_start`` says so."""
         obs = np.asarray(observation, dtype=float)
-        if episode_start is not None and np.asarray(episode_start).any():
-            self.reset()
-        action = self._act(obs.reshape(-1, obs.shape[-1])[0]).astype(np.float32)
-        self._time += self.dt
-        return (action[None] if obs.ndim == 2 else action), state
+        batch = obs.reshape(-1, obs.shape[-1])
+        if len(self._walks) != len(batch):
+            self._walks = [(0.0, Phase()) for _ in batch]
+        if episode_start is not None:
+            for k in np.flatnonzero(np.asarray(episode_start, dtype=bool).reshape(-1)):
+                self._walks[k] = (0.0, Phase())
+        actions = np.empty((len(batch), self.n_actions), np.float32)
+        for k, row in enumerate(batch):
+            self._time, self._phase = self._walks[k]
+            actions[k] = self._act(row)
+            self._walks[k] = (self._time + self.dt, self._phase)
+        return (actions if obs.ndim == 2 else actions[0]), state
 
     # -- the state machine ----------------------------------------------------------
     def _act(self, obs: np.ndarray) -> np.ndarray:

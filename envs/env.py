@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+import sys
 import tempfile
 
 import gymnasium as gym
@@ -16,7 +17,8 @@ from pybullet_utils import bullet_client
 from bipeds.envs import posture
 from bipeds.envs.contact import CONTACT_MODELS, ThesisPads
 from bipeds.envs.registry import task_class, task_variant
-from bipeds.envs.terrain import Terrain, checked_range
+from bipeds.checks import checked_bool, checked_choice, checked_integer, checked_mapping, checked_number
+from bipeds.envs.terrain import Terrain
 from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.physics import Body
@@ -24,6 +26,22 @@ from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PA
 
 CAMERA_DISTANCE, CAMERA_HEIGHT = 5.5, 1.6  # m
 MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
+MAX_REWARD_WEIGHT = 1e6  # weights are normalised to sum to 1; this only keeps them finite
+
+
+def has_display() -> bool:
+    """Whether PyBullet's GUI can open: on Linux an X or Wayland display must be set."""
+    return not sys.platform.startswith("linux") or bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def make_env(**kwargs) -> "BipedEnv":
+    """The registered ids' entry point: a plain function, so that the env, not Gymnasium's ``make``,
+    checks ``render_mode`` (``make`` string-handles it before the env sees it)."""
+    return BipedEnv(**kwargs)
+
+
+class ActionTypeError(ValueError, TypeError):
+    """An action that is not an array of real numbers: a value error of the wrong type, caught as either."""
 
 
 class BipedEnv(gym.Env):
@@ -85,16 +103,15 @@ class BipedEnv(gym.Env):
                  terminate_when_fallen: bool = True, reward_weights: dict | None = None,
                  width: int = 320, height: int = 240, **task_kwargs):
         task_type = task_class(body, task)
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
-        if contact_model not in CONTACT_MODELS:
-            raise ValueError(f"contact_model must be one of {CONTACT_MODELS}, got {contact_model!r}")
-        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or not 1 <= frame_skip <= 100:
-            raise ValueError(f"frame_skip must be an integer in [1, 100], got {frame_skip!r}")
-        physics_dt = checked_range("physics_dt", physics_dt, 1e-4, 0.02)[0]
-        for name, value in (("width", width), ("height", height)):
-            if isinstance(value, bool) or not isinstance(value, int) or not 16 <= value <= 4096:
-                raise ValueError(f"{name} must be an integer in [16, 4096], got {value!r}")
+        if render_mode is not None:
+            checked_choice("render_mode", render_mode, self.metadata["render_modes"])
+        if render_mode == "human" and not has_display():
+            raise RuntimeError("render_mode='human' opens PyBullet's GUI, which needs a display and none is set "
+                               "(DISPLAY / WAYLAND_DISPLAY); use render_mode='rgb_array', or run under xvfb-run")
+        contact_model = checked_choice("contact_model", contact_model, CONTACT_MODELS)
+        frame_skip = checked_integer("frame_skip", frame_skip, 1, 100)
+        physics_dt = checked_number("physics_dt", physics_dt, 1e-4, 0.02)
+        width, height = checked_integer("width", width, 16, 4096), checked_integer("height", height, 16, 4096)
         variant = task_variant(body, task) if variant is None else variant
         self.params = body_parameters(body, variant).with_changes(link_masses, link_lengths)
         self.task = task_type(**task_kwargs)
@@ -102,11 +119,13 @@ class BipedEnv(gym.Env):
         self.terrain = Terrain(self.task.default_slope_deg if slope_deg is None else slope_deg, mu,
                                **self.task.terrain_features())
         self.reward_weights = self._weights(reward_weights)
-        self.terminate_when_fallen = bool(terminate_when_fallen)
+        self.terminate_when_fallen = checked_bool("terminate_when_fallen", terminate_when_fallen)
         self.physics_dt, self.frame_skip = physics_dt, frame_skip
         self.dt = physics_dt * frame_skip
         self.render_mode, self.width, self.height = render_mode, width, height
-        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
+        # this env's modes: "human" only where a display can show it (Gymnasium's check_env makes one of each)
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt)),
+                         "render_modes": [m for m in self.metadata["render_modes"] if m != "human" or has_display()]}
 
         self._client = bullet_client.BulletClient(p.GUI if render_mode == "human" else p.DIRECT)
         client = self._client
@@ -143,17 +162,25 @@ class BipedEnv(gym.Env):
         self._balanced_steps = 0
         self.time = 0.0
 
+    # -- copies -------------------------------------------------------------------
+    def __reduce__(self):
+        """Refused: the env's world lives in its own PyBullet client, which a copy cannot share or carry."""
+        raise TypeError(f"{type(self).__name__} owns a PyBullet client and cannot be copied or pickled; make a "
+                        f"second env with gymnasium.make(env.spec) or bipeds.make(body, task, **kwargs) (vector envs "
+                        f"and SubprocVecEnv take env factories, which pickle)")
+
+    def __deepcopy__(self, memo):
+        self.__reduce__()
+
+    def __copy__(self):
+        self.__reduce__()
+
     # -- construction helpers -------------------------------------------------
     def _weights(self, weights: dict | None) -> dict[str, float]:
         defaults = self.task.reward_weights
-        if weights is None:
-            return dict(defaults)
-        unknown = set(weights) - set(defaults)
-        if unknown:
-            raise ValueError(f"reward_weights: unknown terms {sorted(unknown)}; terms are {sorted(defaults)}")
-        merged = {**defaults, **weights}
-        if not all(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in merged.values()) or sum(merged.values()) <= 0:
-            raise ValueError(f"reward_weights must be finite, >= 0 and not all zero, got {weights!r}")
+        merged = {**defaults, **checked_mapping("reward_weights", weights, defaults, 0.0, MAX_REWARD_WEIGHT, "term")}
+        if sum(merged.values()) <= 0:
+            raise ValueError(f"reward_weights must not all be zero, got {weights!r}")
         total = sum(merged.values())
         return {k: float(v) / total for k, v in merged.items()}
 
@@ -262,17 +289,19 @@ class BipedEnv(gym.Env):
 
     # -- internals ---------------------------------------------------------------
     def _check_action(self, action) -> np.ndarray:
-        if action is None or isinstance(action, (str, bytes)):
-            raise TypeError(f"action must be an array of {self.action_space.shape[0]} numbers, got {action!r}")
+        """The action as float64 clipped to [-1, 1]; a wrong shape, dtype or a non-finite entry is refused."""
+        n = self.action_space.shape[0]
         try:
-            action = np.asarray(action, dtype=np.float64)
+            array = np.asarray(action)
         except (TypeError, ValueError):
-            raise TypeError(f"action must be an array of {self.action_space.shape[0]} numbers, got {action!r}") from None
-        if action.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {action.shape}")
-        if not np.isfinite(action).all():
-            raise ValueError(f"action must be finite (no NaN or inf), got {action}")
-        return action.clip(-1.0, 1.0)
+            array = np.asarray(None)
+        if array.dtype.kind not in "fiu":  # bool, complex, strings, objects
+            raise ActionTypeError(f"action must be an array of {n} real numbers in [-1, 1], got {action!r}")
+        if array.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {array.shape}")
+        if not np.isfinite(array).all():
+            raise ValueError(f"action must be finite (no NaN or inf), got {array}")
+        return array.astype(np.float64).clip(-1.0, 1.0)
 
     def _observation(self) -> np.ndarray:
         r = self._reading

@@ -63,7 +63,7 @@ def register_all() -> None:
     for body, tasks in BODY_TASKS.items():
         for task in tasks:
             if env_id(body, task) not in gym.registry:
-                gym.register(env_id(body, task), entry_point="bipeds.envs.env:BipedEnv",
+                gym.register(env_id(body, task), entry_point="bipeds.envs.env:make_env",
                              kwargs={"body": body, "task": task}, max_episode_steps=max_episode_steps(body, task))
 
 

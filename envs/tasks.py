@@ -32,7 +32,7 @@ import numpy as np
 
 from bipeds.envs import posture
 from bipeds.envs.rewards import tolerance
-from bipeds.envs.terrain import checked_range
+from bipeds.checks import checked_choice, checked_number, checked_range
 from bipeds.urdf.bodies import RECORDS, record
 from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS
 from bipeds.urdf.poses import free_leg_pose, level_extensions
@@ -105,10 +105,8 @@ class Task:
         return balanced_time >= posture.SETTLE_TIME - 1e-9
 
     def __init__(self, scenario: str = "random", reset_noise_scale: float = 0.05):
-        if scenario not in self.scenarios:
-            raise ValueError(f"scenario must be one of {list(self.scenarios)} for task {self.name!r}, got {scenario!r}")
-        self.scenario = scenario
-        self.reset_noise_scale = checked_range("reset_noise_scale", reset_noise_scale, 0.0, 0.5)[0]
+        self.scenario = checked_choice(f"scenario (task {self.name!r})", scenario, self.scenarios)
+        self.reset_noise_scale = checked_number("reset_noise_scale", reset_noise_scale, 0.0, 0.5)
         self.push_force = 0.0
         self.push_window = (math.inf, math.inf)
 
@@ -222,9 +220,7 @@ class Balance(Task):
         super().__init__(scenario, reset_noise_scale)
         self.push_impulse = checked_range("push_impulse", push_impulse, 0.0, 20.0)
         self.push_time = checked_range("push_time", push_time, 0.0, self.duration)
-        if support not in (None, "double", "single"):
-            raise ValueError(f"support must be 'double' or 'single', got {support!r}")
-        self.support = support
+        self.support = None if support is None else checked_choice("support", support, ("double", "single"))
 
     def bind(self, params) -> None:
         if not params.legs:

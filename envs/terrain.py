@@ -17,19 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipeds.checks import checked_range
+
 MAX_SLOPE_DEG = 45.0
 MU_RANGE = (0.0, 5.0)
 HALF_LENGTH, HALF_WIDTH, HALF_DEPTH = 60.0, 4.0, 0.5
-
-
-def checked_range(name: str, value, low: float, high: float) -> tuple[float, float]:
-    """Validate a number or (low, high) pair inside [low, high]."""
-    pair = tuple(value) if isinstance(value, (tuple, list)) else (value, value)
-    if len(pair) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair):
-        raise TypeError(f"{name} must be a number or a (low, high) pair, got {value!r}")
-    if not all(math.isfinite(v) and low <= v <= high for v in pair) or pair[0] > pair[1]:
-        raise ValueError(f"{name} must lie in [{low}, {high}] (a range as low <= high), got {value!r}")
-    return float(pair[0]), float(pair[1])
 
 
 @dataclass(frozen=True)

@@ -33,13 +33,16 @@ import numpy as np
 from bipeds.envs.gait import GaitTracker
 from bipeds.envs.rewards import tolerance
 from bipeds.envs.tasks import Task
-from bipeds.envs.terrain import Stairs, checked_range
+from bipeds.checks import checked_choice, checked_integer, checked_number
+from bipeds.envs.terrain import Stairs
 from bipeds.urdf.poses import level_extensions
 
 SPEED_RANGE = (0.1, 1.5)  # m/s, allowed commanded speeds
 STARTUP_TIME = 2.0  # s from standing before the speed is measured
 SPEED_TOLERANCE = 0.25  # fraction of the commanded speed
 STAIRS_MARGIN = 0.3  # m past the last tread that counts as "reached the bottom (top)"
+DEFAULT_DISTANCE = 3.0  # m, a walk's distance unless a slow command's episode fits less (Walk.reach)
+DISTANCE_RANGE = (0.5, 20.0)  # m
 WALK_REWARD_WEIGHTS = {"speed": 0.5, "upright": 0.3, "effort": 0.2}
 
 
@@ -53,23 +56,32 @@ class Walk(Task):
     duration = 12.0
     reward_weights = WALK_REWARD_WEIGHTS
 
-    def __init__(self, scenario: str = "random", target_speed: float = 0.5, distance: float = 3.0,
+    def __init__(self, scenario: str = "random", target_speed: float = 0.5, distance: float | None = None,
                  speed_change=None, reset_noise_scale: float = 0.01):
         super().__init__(scenario, reset_noise_scale)
-        self.target_speed = checked_range("target_speed", target_speed, *SPEED_RANGE)[0]
-        self.distance = checked_range("distance", distance, 0.5, 20.0)[0]
+        self.target_speed = checked_number("target_speed", target_speed, *SPEED_RANGE)
         if speed_change is not None:
             if not isinstance(speed_change, (tuple, list)) or len(speed_change) != 2:
                 raise TypeError(f"speed_change must be None or a (time, speed) pair, got {speed_change!r}")
-            checked_range("speed_change time", speed_change[0], 0.0, self.duration)
-            checked_range("speed_change speed", speed_change[1], *SPEED_RANGE)
-            speed_change = (float(speed_change[0]), float(speed_change[1]))
+            speed_change = (checked_number("speed_change time", speed_change[0], 0.0, self.duration),
+                            checked_number("speed_change speed", speed_change[1], *SPEED_RANGE))
         self.speed_change = speed_change
         slowest = min(self.target_speed, speed_change[1] if speed_change else math.inf)
-        if STARTUP_TIME + self.distance / (slowest * (1 - SPEED_TOLERANCE)) > self.duration:
-            raise ValueError(f"distance {self.distance} m at {slowest} m/s does not fit the {self.duration} s "
-                             f"episode; choose distance <= {(self.duration - STARTUP_TIME) * slowest * (1 - SPEED_TOLERANCE):.2f} m")
+        fits = self.reach(slowest)
+        if distance is None:
+            self.distance = min(DEFAULT_DISTANCE, fits)
+        else:
+            self.distance = checked_number("distance", distance, *DISTANCE_RANGE)
+            if self.distance > fits:
+                raise ValueError(f"distance={self.distance} m at target_speed={slowest} m/s does not fit the "
+                                 f"{self.duration} s episode: choose distance <= {fits:.2f} m or a faster target_speed")
         self.gait = None
+
+    @classmethod
+    def reach(cls, speed: float) -> float:
+        """The longest walk the episode judges at ``speed``: started within ``STARTUP_TIME``, then no slower
+        than the tolerance allows."""
+        return (cls.duration - STARTUP_TIME) * speed * (1 - SPEED_TOLERANCE)
 
     def bind(self, params) -> None:
         if not params.legs:
@@ -152,14 +164,17 @@ class StairsWalk(Walk):
 
     def __init__(self, scenario: str = "random", direction: str = "down", rise: float = 0.05,
                  run: float = 0.5, steps: int = 5, target_speed: float = 0.5, reset_noise_scale: float = 0.01):
-        if direction not in ("down", "up"):
-            raise ValueError(f"direction must be 'down' or 'up', got {direction!r}")
-        rise = checked_range("rise", rise, 0.0, 0.3)[0]
-        run = checked_range("run", run, 0.2, 2.0)[0]
-        if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 20:
-            raise ValueError(f"steps must be an integer in [1, 20], got {steps!r}")
-        self.flight = Stairs(direction, rise, run, steps)
-        super().__init__(scenario, target_speed, self.flight.end + STAIRS_MARGIN, None, reset_noise_scale)
+        direction = checked_choice("direction", direction, ("down", "up"))
+        self.flight = Stairs(direction, checked_number("rise", rise, 0.0, 0.3), checked_number("run", run, 0.2, 2.0),
+                             checked_integer("steps", steps, 1, 20))
+        super().__init__(scenario, target_speed, None, None, reset_noise_scale)
+        self.distance = self.flight.end + STAIRS_MARGIN  # to the last tread and a margin past it
+        fits = self.reach(self.target_speed)
+        if self.distance > fits:
+            longest = fits - self.flight.start - STAIRS_MARGIN
+            raise ValueError(f"steps={steps} x run={run} m makes a {self.distance:.2f} m walk that does not fit the "
+                             f"{self.duration} s episode at target_speed={self.target_speed} m/s: keep steps x run "
+                             f"<= {longest:.2f} m or raise target_speed")
 
     def terrain_features(self) -> dict:
         return {"stairs": self.flight}

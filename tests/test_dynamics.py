@@ -1,12 +1,13 @@
-"""The walker's model (baselines.dynamics) against the parameter table's own kinematics."""
+"""A body's dynamics (bipeds.urdf.dynamics) and the walker's computed torque against the table's own kinematics
+and against Pinocchio."""
 
 import numpy as np
 import pytest
 
 from bipeds.baselines.computed_torque import ComputedTorque, Demand
+from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.dynamics import BodyDynamics
 from bipeds.urdf.kinematics import PlanarKinematics
-from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.parameters import GRAVITY
 
 
@@ -78,3 +79,19 @@ def test_models_release_their_clients():
         BodyDynamics(body_parameters("b2d-5link"))
     gc.collect()
     assert connected() == before
+
+
+@pytest.mark.parametrize("key", ["b3d-7link", "b3d-10link", "b2d-7link"])
+def test_mass_matrix_and_bias_agree_with_pinocchio_on_any_mount(key):
+    """BodyDynamics (PyBullet, its free-base conventions met) against Pinocchio on the same URDF, at random
+    states, through the benchmark's explicit conversion of the two conventions."""
+    pytest.importorskip("pinocchio")
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "dynamics_backends.py"
+    spec = importlib.util.spec_from_file_location("dynamics_backends", path)
+    backends = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(backends)
+    result = backends.exactness(backends.Backends(key), np.random.default_rng(1))
+    assert result["M"]["rel"] < 1e-12 and result["h"]["rel"] < 1e-12, result

@@ -24,6 +24,8 @@ from scipy.optimize import brentq
 from bipeds.urdf.model import BodyModel, Joint
 from bipeds.urdf.parameters import BodyParameters
 
+MAX_LEAN = 0.6  # rad a stance leg may lean to bring the centre of mass over its foot (eq 5.26)
+
 
 def _rotation(axis, angle: float) -> np.ndarray:
     """Rodrigues' rotation about unit ``axis``."""
@@ -197,7 +199,12 @@ class PlanarKinematics:
             frames = self.frames(q)
             return self.center_of_mass(q, np.zeros(len(q)))[0][0] - self.point(frames, *pin)[0]
 
-        return brentq(offset, -0.6, 0.6)
+        low, high = offset(-MAX_LEAN), offset(MAX_LEAN)
+        if low * high > 0:
+            raise ValueError(f"{self.params.name}: no lean of {', '.join(leaning)} within +-{MAX_LEAN} rad puts the "
+                             f"centre of mass over the foot in the one-leg pose (eq 5.26): it stays {low:+.3f} .. "
+                             f"{high:+.3f} m from it, so these link masses and lengths cannot stand on one leg")
+        return brentq(offset, -MAX_LEAN, MAX_LEAN)
 
     def angular_momentum_row(self, q: np.ndarray) -> np.ndarray:
         """Row ``a`` with ``a @ qd`` the angular momentum about the centre of mass.

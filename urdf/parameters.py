@@ -40,6 +40,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from bipeds.checks import checked_mapping
+
 GRAVITY = 9.81  # m/s^2; with uniform rods this reproduces the gains of 6.1.1
 PAD_RADIUS = 0.02  # m
 EXTENSION_RANGE = (-0.2, 0.2)  # m, 2-link leg extension travel (action 0 = none)
@@ -54,6 +56,10 @@ COLLISION_MARGIN = 0.12  # m kept free at a leg's distal end: a compliant pad si
 ANKLE_MARGIN = 0.08  # m of a shank above its ankle without collision geometry
 SIDE_COLOURS = {"left": "0.35 0.45 0.75 1", "right": "0.75 0.55 0.3 1", "": "0.35 0.45 0.75 1"}  # legs told apart
 PAD_COLOUR = "0.85 0.3 0.2 1"
+# link_masses / link_lengths a user may set: a rod's inertia tensor is physical (PyBullet zeroes it otherwise) while
+# twice its m l^2 / 12 across exceeds its axial m r^2 / 2, i.e. l >= sqrt(3) ROD_RADIUS = 0.052 m
+LINK_MASS_RANGE = (0.01, 100.0)  # kg
+LINK_LENGTH_RANGE = (0.06, 100.0)  # m
 
 UP = math.pi / 2
 DOWN = -math.pi / 2
@@ -193,17 +199,19 @@ class BodyParameters:
         seg = next(s for s in self.segments if s.joint == self.pinned_at)
         return seg.name, 0.0
 
-    def with_changes(self, masses: dict | None = None, lengths: dict | None = None) -> "BodyParameters":
-        """A copy with some link masses / lengths replaced, each validated."""
-        names = [s.name for s in self.segments if s.mass > EXTENSION_MASS]
+    @property
+    def changeable(self) -> tuple[str, ...]:
+        """The links whose mass and length a user may change: the thesis' rods (not the extensions' feet)."""
+        return tuple(s.name for s in self.segments if s.role != "extension")
+
+    def with_changes(self, masses=None, lengths=None) -> "BodyParameters":
+        """A copy with some link masses / lengths (mappings of link names to kg / m) replaced, each checked
+        against ``LINK_MASS_RANGE`` / ``LINK_LENGTH_RANGE``."""
         new = {s.name: s for s in self.segments}
-        for label, table, attribute in (("link_masses", masses or {}, "mass"), ("link_lengths", lengths or {}, "length")):
-            for name, value in table.items():
-                if name not in names:
-                    raise ValueError(f"{label}: {self.key} has no link {name!r}; its links are {names}")
-                if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0.0 < value <= 100.0):
-                    raise ValueError(f"{label}[{name!r}] must be a number in (0, 100], got {value!r}")
-                new[name] = replace(new[name], **{attribute: float(value)})
+        for label, table, attribute, bounds in (("link_masses", masses, "mass", LINK_MASS_RANGE),
+                                                 ("link_lengths", lengths, "length", LINK_LENGTH_RANGE)):
+            for name, value in checked_mapping(label, table, self.changeable, *bounds, what="link").items():
+                new[name] = replace(new[name], **{attribute: value})
         return replace(self, segments=tuple(new[s.name] for s in self.segments))
 
 
