@@ -1,140 +1,198 @@
-"""The ``bipeds`` command: list ids, print balance gains, evaluate, run, report."""
+"""The ``bipeds`` command: list ids, print balance gains, evaluate, run, train, ship, report.
+
+The result goes to stdout; progress (on a terminal only), library output and errors go to stderr.  A
+usage error is one line and exit code 2, a failure one line and exit code 1, Ctrl-C exit code 130.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
 import yaml
 
+from bipeds.console import check_writable, import_pybullet_quietly, nearest, staged, stdout_to_stderr
 
-def _env_kwargs(pairs: list[str]) -> dict:
+
+class Parser(argparse.ArgumentParser):
+    """argparse with each usage error on one line (exit code 2)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def _at_least(low: int):
+    """An argparse type: an integer >= ``low``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < low:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {low}, got {text!r}")
+        return value
+    return parse
+
+
+def _env_id(text: str) -> str:
+    """An argparse type: a registered id."""
+    from bipeds.envs.registry import registered_ids
+
+    ids = registered_ids()
+    if text not in ids:
+        raise argparse.ArgumentTypeError(f"unknown id {text!r}{nearest(text, ids)}; `bipeds list` prints all "
+                                         f"{len(ids)}")
+    return text
+
+
+def _json_path(text: str) -> str:
+    """An argparse type: a file name, or ``-`` for stdout."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"needs a file name, or - for stdout; got {text!r}")
+    return text
+
+
+def _key_values(pairs: list[str], option: str) -> dict:
     """``key=value`` pairs; values are read as YAML scalars or lists (no eval)."""
     kwargs = {}
     for pair in pairs or []:
         key, sep, value = pair.partition("=")
         if not sep or not key:
-            raise SystemExit(f"--env-kwargs: expected key=value, got {pair!r}")
-        parsed = yaml.safe_load(value)
+            raise ValueError(f"{option}: expected key=value, got {pair!r}")
+        try:
+            parsed = yaml.safe_load(value)
+        except yaml.YAMLError as error:
+            problem = getattr(error, "problem", None) or error  # the one-line part of a marked error
+            raise ValueError(f"{option}: {key}={value} is not a YAML value ({problem})") from None
         kwargs[key] = tuple(parsed) if isinstance(parsed, list) else parsed
     return kwargs
 
 
-def _list(args) -> None:
+def _list(args) -> str:
     from bipeds.envs.registry import BODY_TASKS, env_id
 
     if args.bodies:
         from bipeds.urdf.bodies import RECORDS
 
+        lines = []
         for key, body in RECORDS.items():
             model = body.models[0]
             tasks = ",".join(body.tasks) or "-"
-            print(f"{key:16s} dof={model.dof:<3d} mount={model.mount:9s} tasks={tasks:32s} thesis {body.thesis}")
-        return
-    for body, tasks in BODY_TASKS.items():
-        for task in tasks:
-            print(f"{env_id(body, task):32s} body={body} task={task}")
+            lines.append(f"{key:16s} dof={model.dof:<3d} mount={model.mount:9s} tasks={tasks:32s} thesis {body.thesis}")
+        return "\n".join(lines)
+    return "\n".join(f"{env_id(body, task):32s} body={body} task={task}"
+                     for body, tasks in BODY_TASKS.items() for task in tasks)
 
 
-def _gains(args) -> None:
+def _gains(args) -> str:
     from bipeds.baselines import balance_gains
-    from bipeds.urdf.bodies import body_parameters
+    from bipeds.urdf.bodies import RECORDS, body_parameters
 
-    from bipeds.urdf.bodies import record
-
-    if record(args.body).lqr_weights is None:
+    if args.body not in RECORDS:
+        raise ValueError(f"body must be one of {sorted(RECORDS)}, got {args.body!r}{nearest(args.body, RECORDS)}")
+    if RECORDS[args.body].lqr_weights is None:
         raise ValueError(f"body {args.body!r} has no balance design yet (its record gives no LQR weights)")
     gains = balance_gains(body_parameters(args.body), args.dt)
     if args.json:
-        print(json.dumps({"body": args.body, "dt": args.dt, **gains.as_dict()}, indent=2))
-        return
+        return json.dumps({"body": args.body, "dt": args.dt, **gains.as_dict()}, indent=2)
     kind = "continuous" if args.dt is None else f"discrete, dt = {args.dt} s"
-    print(f"{args.body}: LQR balance gains ({kind}), u = -K (x - x*)")
-    print("inputs: " + ", ".join(gains.model.inputs))
-    print("states: " + ", ".join(gains.model.states))
-    for name, row in zip(gains.model.inputs, gains.K):
-        print(f"  {name:8s} " + " ".join(f"{v:10.4f}" for v in row))
-    print("closed-loop eigenvalues: " + ", ".join(f"{z:.3f}" for z in gains.closed_loop_poles))
+    return "\n".join([f"{args.body}: LQR balance gains ({kind}), u = -K (x - x*)",
+                      "inputs: " + ", ".join(gains.model.inputs), "states: " + ", ".join(gains.model.states),
+                      *(f"  {name:8s} " + " ".join(f"{v:10.4f}" for v in row)
+                        for name, row in zip(gains.model.inputs, gains.K)),
+                      "closed-loop eigenvalues: " + ", ".join(f"{z:.3f}" for z in gains.closed_loop_poles)])
 
 
-def _eval(args) -> None:
+def _eval(args) -> str:
     from bipeds.train.evaluate import evaluate, save
     from bipeds.train.policies import policy_factory
 
+    to_file = args.json not in (None, "-")
+    if to_file:
+        check_writable(Path(args.json), "--json")
+    env_kwargs = _key_values(args.env_kwargs, "--env-kwargs")
     result = evaluate(args.env_id, policy_factory(args.policy), range(args.seed, args.seed + args.episodes),
-                      _env_kwargs(args.env_kwargs))
+                      env_kwargs, progress=sys.stderr.isatty())
     result["policy"] = args.policy
-    if args.json:
-        save(result, Path(args.json))
     low, high = result["success_interval_95"]
-    print(f"{args.env_id} policy={args.policy}: success {result['success_rate']:.0%} [{low:.0%}, {high:.0%}] "
-          f"over {args.episodes} episodes, return {result['return_mean']:.1f} ± {result['return_std']:.1f}")
+    summary = (f"{args.env_id} policy={args.policy}: success {result['success_rate']:.0%} [{low:.0%}, {high:.0%}] "
+               f"over {args.episodes} episodes, return {result['return_mean']:.1f} ± {result['return_std']:.1f}")
+    if args.json == "-":
+        print(summary, file=sys.stderr)
+        return json.dumps(result, indent=2)
+    if to_file:
+        save(result, Path(args.json))
+    return summary
 
 
-def _run(args) -> None:
+def _run(args) -> str:
     from bipeds.train.plots import episode_media
     from bipeds.train.policies import policy_factory
 
-    stem = args.env_id.split("/")[-1]
-    metrics, paths = episode_media(args.env_id, policy_factory(args.policy), args.seed, Path(args.out), stem,
-                                   f"{args.env_id} seed {args.seed}, policy {args.policy}",
-                                   _env_kwargs(args.env_kwargs), args.frame_every)
-    print(f"success={metrics.is_success} return={metrics.reward:.1f} length={metrics.length}"
-          + (f" ({metrics.termination_reason})" if metrics.termination_reason else ""))
-    for path in paths:
-        print(path)
+    out = check_writable(Path(args.out), "--out", folder=True)
+    metrics, paths = episode_media(args.env_id, policy_factory(args.policy), args.seed, out,
+                                   args.env_id.split("/")[-1], f"{args.env_id} seed {args.seed}, policy {args.policy}",
+                                   _key_values(args.env_kwargs, "--env-kwargs"), args.frame_every)
+    outcome = f"success={metrics.is_success} return={metrics.reward:.1f} length={metrics.length}"
+    if metrics.termination_reason:
+        outcome += f" ({metrics.termination_reason})"
+    return "\n".join([outcome, *map(str, paths)])
 
 
-def _train(args) -> None:
+def _train(args) -> str:
     import shlex
 
     from bipeds.train.agents import ship
     from bipeds.train.training import HYPERPARAMS, train
 
+    if args.out:
+        check_writable(Path(args.out), "--out", folder=True)
     command = "bipeds " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     run_dir = train(args.env_id, seed=args.seed, run_dir=Path(args.out) if args.out else None,
-                    overrides=_env_kwargs(args.set), config_path=Path(args.config or HYPERPARAMS),
-                    resume=Path(args.resume) if args.resume else None, progress=not args.no_progress, command=command)
-    print(run_dir)
-    if args.ship:
-        print(ship(run_dir, args.env_id))
+                    overrides=_key_values(args.set, "--set"), config_path=Path(args.config or HYPERPARAMS),
+                    resume=Path(args.resume) if args.resume else None,
+                    progress=not args.no_progress and sys.stderr.isatty(), command=command)
+    lines = [run_dir, ship(run_dir, args.env_id)] if args.ship else [run_dir]
+    return "\n".join(map(str, lines))
 
 
-def _ship(args) -> None:
-    import yaml
-
+def _ship(args) -> str:
     from bipeds.train.agents import ship
 
     run_dir = Path(args.run_dir)
     config = run_dir / "config.yaml"
     if not config.exists():
-        raise SystemExit(f"run_dir: {run_dir} has no config.yaml; pass the folder a `bipeds train` run wrote")
-    print(ship(run_dir, yaml.safe_load(config.read_text())["env_id"]))
+        raise ValueError(f"run_dir: {run_dir} has no config.yaml; pass the folder a `bipeds train` run wrote")
+    return str(ship(run_dir, yaml.safe_load(config.read_text())["env_id"]))
 
 
-def _report(args) -> None:
+def _report(args) -> str:
     from bipeds.train.report import write_html, write_reference_report
 
-    if args.reference_only and args.comparison_only:
-        raise SystemExit("bipeds report: --reference-only and --comparison-only exclude each other")
-    out = Path(args.out)
-    pages = []
+    out = check_writable(Path(args.out), "--out", folder=True)
+    pages = {}
     if not args.comparison_only:
-        pages.append(write_reference_report(out / "reference", episodes=args.episodes, seed=args.seed,
-                                            media=not args.no_media))
+        pages["reference"] = lambda folder: write_reference_report(folder, episodes=args.episodes, seed=args.seed,
+                                                                   media=not args.no_media, workers=args.workers)
     if not args.reference_only:
         from bipeds.train.comparison import write_comparison
 
-        pages.append(write_comparison(out / "comparison", episodes=args.ppo_episodes, media=not args.no_media))
-    for page in pages:
-        print(page)
-        print(write_html(page))
+        pages["comparison"] = lambda folder: write_comparison(folder, episodes=args.ppo_episodes,
+                                                              media=not args.no_media)
+    written = []
+    for name, write in pages.items():
+        with staged(out / name) as folder:  # renamed into place once complete
+            page = write(folder)
+            html = write_html(page)
+        written += [out / name / page.name, out / name / html.name]
+    return "\n".join(map(str, written))
 
 
-def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="bipeds", description=__doc__)
+def _parser() -> Parser:
+    parser = Parser(prog="bipeds", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     listing = sub.add_parser("list", help="list the registered environment ids")
     listing.add_argument("--bodies", action="store_true", help="list the bodies instead: DOF, mount, tasks, thesis")
@@ -149,28 +207,31 @@ def main(argv: list[str] | None = None) -> None:
     for name, func, text in (("eval", _eval, "evaluate a policy over seeded episodes"),
                              ("run", _run, "run one episode and write plots, an image strip and a GIF")):
         cmd = sub.add_parser(name, help=text)
-        cmd.add_argument("env_id", help="a registered id, e.g. bipeds/M2D2Link-Drop-v0")
-        cmd.add_argument("--policy", default="reference", help="'reference' or the path of a saved agent (.zip)")
-        cmd.add_argument("--seed", type=int, default=0)
+        cmd.add_argument("env_id", type=_env_id, help="a registered id, e.g. bipeds/M2D2Link-Drop-v0")
+        cmd.add_argument("--policy", default="reference",
+                         help="'reference' (the thesis controller), 'ppo' (the id's shipped agent) or the path of "
+                              "a saved agent (.zip)")
+        cmd.add_argument("--seed", type=_at_least(0), default=0)
         cmd.add_argument("--env-kwargs", nargs="*", default=[], metavar="KEY=VALUE",
                          help="environment keywords, values in YAML (e.g. mu=0.5 scenario=thesis)")
         cmd.set_defaults(func=func)
         if name == "eval":
-            cmd.add_argument("--episodes", type=int, default=10)
-            cmd.add_argument("--json", help="write the results as JSON (and CSV beside it)")
+            cmd.add_argument("--episodes", type=_at_least(1), default=10)
+            cmd.add_argument("--json", type=_json_path,
+                             help="write the results as JSON (and CSV beside it); - prints the JSON on stdout")
         else:
             cmd.add_argument("--out", default="runs/media", help="output folder")
-            cmd.add_argument("--frame-every", type=int, default=6, help="control steps between frames")
+            cmd.add_argument("--frame-every", type=_at_least(1), default=6, help="control steps between frames")
 
     training = sub.add_parser("train", help="train PPO (stable-baselines3) on an id")
-    training.add_argument("env_id")
-    training.add_argument("--seed", type=int, default=0)
+    training.add_argument("env_id", type=_env_id)
+    training.add_argument("--seed", type=_at_least(0), default=0)
     training.add_argument("--config", help="hyperparameter YAML keyed by id (default: bipeds/train/hyperparams.yaml)")
     training.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="override hyperparameters")
     training.add_argument("--out", help="run folder (default runs/<Id>-seed<S>)")
     training.add_argument("--resume", help="checkpoint .zip to continue from (its vecnormalize.pkl beside it)")
     training.add_argument("--ship", action="store_true", help="copy the trained agent into the shipped agents")
-    training.add_argument("--no-progress", action="store_true")
+    training.add_argument("--no-progress", action="store_true", help="no progress bar (there is none off a terminal)")
     training.set_defaults(func=_train)
 
     shipping = sub.add_parser("ship", help="copy a finished training run's best agent into the shipped agents")
@@ -179,21 +240,44 @@ def main(argv: list[str] | None = None) -> None:
 
     report = sub.add_parser("report", help="write the reference-policy report and the PPO comparison")
     report.add_argument("--out", default="reports", help="writes OUT/reference and OUT/comparison")
-    report.add_argument("--ppo-episodes", type=int, default=20, help="held-out episodes per shipped agent")
-    report.add_argument("--reference-only", action="store_true", help="skip the PPO comparison")
-    report.add_argument("--comparison-only", action="store_true",
-                        help="only the PPO comparison (after shipping an agent)")
-    report.add_argument("--episodes", type=int, default=10, help="seeded episodes of each id's random scenario")
-    report.add_argument("--seed", type=int, default=0, help="first seed")
+    report.add_argument("--ppo-episodes", type=_at_least(1), default=20, help="held-out episodes per shipped agent")
+    only = report.add_mutually_exclusive_group()
+    only.add_argument("--reference-only", action="store_true", help="skip the PPO comparison")
+    only.add_argument("--comparison-only", action="store_true",
+                      help="only the PPO comparison (after shipping an agent)")
+    report.add_argument("--episodes", type=_at_least(1), default=20,
+                        help="seeded episodes of each id's random scenario")
+    report.add_argument("--workers", type=_at_least(1), default=os.cpu_count() or 1,
+                        help="worker processes for the reference episodes (default: the cores); the figures do not "
+                             "depend on it")
+    report.add_argument("--seed", type=_at_least(0), default=0, help="first seed")
     report.add_argument("--no-media", action="store_true", help="skip plots and GIFs")
     report.set_defaults(func=_report)
+    return parser
 
-    args = parser.parse_args(argv)
+
+def _fail(args, message, code: int):
+    """Exit with ``code`` after ``message`` on one line of stderr."""
+    print(f"bipeds {args.command}: " + " ".join(str(message).split()), file=sys.stderr)
+    raise SystemExit(code) from None
+
+
+def main(argv: list[str] | None = None) -> None:
+    import_pybullet_quietly()
+    args = _parser().parse_args(argv)
     try:
-        args.func(args)
+        with stdout_to_stderr():
+            output = args.func(args)
+    except KeyboardInterrupt:
+        _fail(args, "interrupted", 130)
     except (ValueError, TypeError, FileNotFoundError) as error:
-        print(f"bipeds {args.command}: {error}", file=sys.stderr)
-        raise SystemExit(2) from None
+        _fail(args, error, 2)
+    except Exception as error:
+        _fail(args, f"{type(error).__name__}: {error}", 1)
+    try:
+        print(output, flush=True)
+    except BrokenPipeError:  # the reader stopped early (`bipeds list | head`): nothing is wrong
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)  # so that flushing at exit does not fail again
 
 
 if __name__ == "__main__":

@@ -24,7 +24,10 @@ from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.physics import Body
 from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS
 
-CAMERA_DISTANCE, CAMERA_HEIGHT = 5.5, 1.6  # m
+# the follow camera: its eye just above the ground under the body, so the ground is an edge the pads stand on,
+# looking up at a point CAMERA_HEIGHT above it from CAMERA_DISTANCE away (a 3 m body fills about half the frame)
+CAMERA_DISTANCE, CAMERA_HEIGHT, CAMERA_EYE_HEIGHT = 5.0, 1.4, 0.02  # m
+CAMERA_PITCH = math.degrees(math.asin((CAMERA_HEIGHT - CAMERA_EYE_HEIGHT) / CAMERA_DISTANCE))  # deg, upward
 MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
 MAX_REWARD_WEIGHT = 1e6  # weights are normalised to sum to 1; this only keeps them finite
 
@@ -177,7 +180,10 @@ class BipedEnv(gym.Env):
 
     # -- construction helpers -------------------------------------------------
     def _weights(self, weights: dict | None) -> dict[str, float]:
+        """The task's reward weights, or with some replaced, scaled to sum to 1."""
         defaults = self.task.reward_weights
+        if weights is None:
+            return dict(defaults)
         merged = {**defaults, **checked_mapping("reward_weights", weights, defaults, 0.0, MAX_REWARD_WEIGHT, "term")}
         if sum(merged.values()) <= 0:
             raise ValueError(f"reward_weights must not all be zero, got {weights!r}")
@@ -267,16 +273,17 @@ class BipedEnv(gym.Env):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to make()")
             return None
-        # follow the body along its plane's x; a fixed height keeps drops and hops visible; a frontal
-        # body (its x the world's y) is seen from behind
+        # follow the body along its plane's x at a fixed height above the ground under it (drops and hops
+        # stay in view); a frontal body (its x the world's y) is seen from behind
         x = float(self._reading.com[0]) if self._reading is not None else 0.0
         frontal = self.params.plane == "frontal"
-        target = [0.0, x, CAMERA_HEIGHT] if frontal else [x, 0.0, CAMERA_HEIGHT + self.terrain.height(x)]
+        height = CAMERA_HEIGHT + (0.0 if frontal else self.terrain.height(x))
+        target = [0.0, x, height] if frontal else [x, 0.0, height]
         yaw = -90.0 if frontal else 0.0
-        view = self._client.computeViewMatrixFromYawPitchRoll(target, CAMERA_DISTANCE, yaw, -5.0, 0.0, 2)
+        view = self._client.computeViewMatrixFromYawPitchRoll(target, CAMERA_DISTANCE, yaw, CAMERA_PITCH, 0.0, 2)
         projection = self._client.computeProjectionMatrixFOV(60.0, self.width / self.height, 0.05, 50.0)
         if self.render_mode == "human":
-            self._client.resetDebugVisualizerCamera(CAMERA_DISTANCE, yaw, -5.0, target)
+            self._client.resetDebugVisualizerCamera(CAMERA_DISTANCE, yaw, CAMERA_PITCH, target)
             return None
         _, _, rgba, _, _ = self._client.getCameraImage(self.width, self.height, view, projection,
                                                        renderer=p.ER_TINY_RENDERER)

@@ -200,3 +200,23 @@ def test_gymnasium_async_vector_env_and_sb3_subproc_vec_env_run_the_ids():
         assert np.isfinite(obs).all()
     finally:
         sb3.close()
+
+
+def test_record_video_writes_an_episode(tmp_path):
+    """Gymnasium's RecordVideo on an id (moviepy, the ``video`` extra)."""
+    pytest.importorskip("moviepy")
+    import gymnasium as gym
+    from gymnasium.wrappers import RecordVideo
+
+    import bipeds.envs  # noqa: F401  (registers the ids)
+
+    env = RecordVideo(gym.make("bipeds/M2D2Link-Balance-v0", render_mode="rgb_array"), str(tmp_path),
+                      episode_trigger=lambda episode: True, disable_logger=True)
+    try:
+        env.reset(seed=0)
+        for _ in range(30):
+            env.step(np.zeros(env.action_space.shape))
+    finally:
+        env.close()
+    videos = list(tmp_path.glob("*.mp4"))
+    assert videos and videos[0].stat().st_size > 1000

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -170,12 +171,23 @@ def summarise(env_id: str, env_kwargs: dict, episodes: list[dict]) -> dict:
 
 
 def save(result: dict, path: Path) -> None:
-    """Write ``result`` as JSON (and its episodes as CSV beside it)."""
+    """Write ``result`` as JSON (and its episodes as CSV beside it, first): each through a temporary
+    name renamed into place, so an interrupted run leaves no half-written file."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(result, indent=2))
     episodes = result["episodes"]
     if episodes:
         columns = list(episodes[0])
         lines = [",".join(columns)] + [",".join("" if e[c] is None else str(e[c]) for c in columns) for e in episodes]
-        path.with_suffix(".csv").write_text("\n".join(lines) + "\n")
+        _replace(path.with_suffix(".csv"), "\n".join(lines) + "\n")
+    _replace(path, json.dumps(result, indent=2))
+
+
+def _replace(path: Path, text: str) -> None:
+    """``path.write_text(text)`` through a temporary sibling renamed onto ``path``."""
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        temporary.write_text(text)
+        os.replace(temporary, path)
+    finally:
+        temporary.unlink(missing_ok=True)

@@ -45,13 +45,24 @@ def response_plot(trajectory, link_names, joint_names, pad_names, title: str, pa
     return path
 
 
-def image_strip(frames, path: Path, count: int = 6, span: float = 0.4) -> Path:
-    """``count`` evenly spaced frames from the first ``span`` of the episode
-    (where landings happen), side by side: an image sequence figure."""
+def image_strip(frames, times, path: Path, count: int = 6, span: float = 0.4) -> Path:
+    """``count`` evenly spaced frames from the first ``span`` of the episode (where landings
+    happen), side by side with the time under each: an image sequence figure."""
     last = max(0, int(round(span * (len(frames) - 1))))
     picks = np.linspace(0, last, min(count, last + 1)).round().astype(int)
-    strip = np.concatenate([frames[k] for k in picks], axis=1)
-    imageio.imwrite(path, strip)
+    height, width = frames[0].shape[:2]
+    fig, axes = plt.subplots(1, len(picks), figsize=(len(picks) * width / 100, height / 100 + 0.3), dpi=100,
+                             squeeze=False)
+    for ax, k in zip(axes[0], picks):
+        ax.imshow(frames[k])
+        ax.set_xticks([])
+        ax.set_yticks([])
+        for side in ax.spines.values():
+            side.set_visible(False)
+        ax.set_xlabel(f"t = {times[k]:.2f} s", fontsize=9)
+    fig.subplots_adjust(left=0, right=1, top=1, bottom=0.1, wspace=0.02)
+    fig.savefig(path)
+    plt.close(fig)
     return Path(path)
 
 
@@ -81,7 +92,7 @@ def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str
         paths = (
             response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names, title,
                           out / f"{prefix}-response.png"),
-            image_strip(trajectory.frames, out / f"{prefix}-strip.png"),
+            image_strip(trajectory.frames, trajectory.time[::frame_every], out / f"{prefix}-strip.png"),
             gif(trajectory.frames, out / f"{prefix}.gif", fps=1.0 / (base.dt * frame_every)),
         )
     finally:

@@ -5,15 +5,17 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from bipeds.baselines import reference_policy
 
 
 class NormalisedAgent:
-    """A stable-baselines3 model whose observations are normalised as in training."""
+    """A stable-baselines3 model whose observations are normalised as in training; ``env_id`` is the id it
+    trained on where its run says (``None`` where not)."""
 
-    def __init__(self, model, normaliser):
-        self.model, self.normaliser = model, normaliser
+    def __init__(self, model, normaliser, path: Path | None = None, env_id: str | None = None):
+        self.model, self.normaliser, self.path, self.env_id = model, normaliser, path, env_id
 
     def reset(self) -> None:
         """Stateless: nothing to reset."""
@@ -24,17 +26,40 @@ class NormalisedAgent:
             obs = self.normaliser.normalize_obs(obs)
         return self.model.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
 
+    def check(self, env) -> "NormalisedAgent":
+        """This agent, after refusing an ``env`` of another id, observation or action shape than it trained on."""
+        env_id = env.spec.id
+        if self.env_id not in (None, env_id):
+            raise ValueError(f"--policy: {self.path} is an agent for {self.env_id}, not for {env_id}")
+        trained = self.model.observation_space.shape, self.model.action_space.shape
+        given = env.observation_space.shape, env.action_space.shape
+        if trained != given:
+            raise ValueError(f"--policy: {self.path} observes {trained[0]} and acts {trained[1]}; "
+                             f"{env_id} observes {given[0]} and acts {given[1]}")
+        return self
+
 
 def load_agent(path: str | Path) -> NormalisedAgent:
-    """A PPO agent saved by stable-baselines3 (``.zip``), with ``vecnormalize.pkl``
-    statistics beside it when there are any."""
+    """A PPO agent saved by stable-baselines3 (``.zip``), with ``vecnormalize.pkl`` statistics beside it
+    when there are any, and the id from its run's ``config.yaml`` (beside it, or a folder up for ``best/``
+    and ``checkpoints/``)."""
     import pickle
-
-    from stable_baselines3 import PPO
+    import zipfile
 
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(f"--policy: no saved agent at {path}")
+        raise FileNotFoundError(f"--policy: no saved agent at {path}; give reference, ppo or a saved agent's .zip")
+    if path.is_dir():
+        raise ValueError(f"--policy: {path} is a folder; give the saved agent's .zip (e.g. {path / 'model.zip'})")
+    try:
+        with zipfile.ZipFile(path) as archive:
+            saved = "data" in archive.namelist()
+    except zipfile.BadZipFile:
+        saved = False
+    if not saved:
+        raise ValueError(f"--policy: {path} is not an agent saved by stable-baselines3 (a .zip holding 'data')")
+    from stable_baselines3 import PPO
+
     model = PPO.load(str(path), device="cpu")
     stats = path.with_name("vecnormalize.pkl")
     normaliser = None
@@ -42,12 +67,14 @@ def load_agent(path: str | Path) -> NormalisedAgent:
         with open(stats, "rb") as f:
             normaliser = pickle.load(f)
         normaliser.training = False
-    return NormalisedAgent(model, normaliser)
+    config = next((c for c in (path.parent / "config.yaml", path.parent.parent / "config.yaml") if c.exists()), None)
+    env_id = (yaml.safe_load(config.read_text()) or {}).get("env_id") if config else None
+    return NormalisedAgent(model, normaliser, path, env_id)
 
 
 def policy_factory(spec: str):
-    """``"reference"``, ``"ppo"`` (the shipped agent of the env's id) or the path
-    of a saved agent -> ``factory(env) -> policy``."""
+    """``"reference"``, ``"ppo"`` (the shipped agent of the env's id) or the path of a saved agent
+    -> ``factory(env) -> policy``; a saved agent is loaded at once, and refused by an env it does not fit."""
     if spec == "reference":
         return reference_policy
     if spec == "ppo":
@@ -57,8 +84,8 @@ def policy_factory(spec: str):
             env_id = env.spec.id
             if env_id not in shipped_ids():
                 raise FileNotFoundError(f"--policy ppo: no shipped agent for {env_id}; shipped: {shipped_ids()}")
-            return load_agent(agent_dir(env_id) / "model.zip")
+            return load_agent(agent_dir(env_id) / "model.zip").check(env)
 
         return shipped
     agent = load_agent(spec)
-    return lambda env: agent
+    return agent.check

@@ -10,7 +10,9 @@ like Figs 6.1, 6.7 and 6.13.  Everything in the folder is generated.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import platform
+import sys
 import time
 from pathlib import Path
 
@@ -19,7 +21,7 @@ from tqdm import tqdm
 
 from bipeds.baselines import balance_gains, reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
-from bipeds.envs.registry import BODY_TASKS, env_id, task_class
+from bipeds.envs.registry import BODY_TASKS, env_id, register_all, task_class
 from bipeds.train.evaluate import evaluate, save
 from bipeds.train.gait_report import gait_section
 from bipeds.train.plots import episode_media
@@ -31,7 +33,7 @@ BIPED_VARIANTS = {"balance": (("random, one foot", {"support": "single"}),),
                   "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
                   "stairs": (("random, up", {"direction": "up"}),)}
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
-SWEEP_SEEDS = 4
+SWEEP_SEEDS = 20  # episodes per cell of every rate the report prints: one episode moves a cell by 5 %
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
 SWEEPS = {
     "friction mu (random drop)": ("drop", "mu", (0.1, 0.2, 0.5, 1.0), {}),
@@ -82,10 +84,18 @@ def mean_std(mean, std, digits=2) -> str:
     return "-" if mean is None else f"{mean:.{digits}f} ± {std:.{digits}f}"
 
 
+def success_cell(result: dict) -> str:
+    """``75 % [53 %, 89 %]``: the success rate and its 95 % Wilson interval; one episode of a named
+    (unrandomised) scenario is its outcome, ``yes`` or ``no``."""
+    if len(result["episodes"]) == 1:
+        return "yes" if result["success_rate"] else "no"
+    low, high = result["success_interval_95"]
+    return f"{result['success_rate']:.0%} [{low:.0%}, {high:.0%}]"
+
+
 def result_cells(result: dict) -> str:
     """``success [95 % CI] | falls | time to balance | return`` cells of a table row."""
-    low, high = result["success_interval_95"]
-    return (f"{result['success_rate']:.0%} [{low:.0%}, {high:.0%}] | {result['falls']} | "
+    return (f"{success_cell(result)} | {result['falls']} | "
             f"{mean_std(result['time_to_balance_mean'], result['time_to_balance_std'])} | "
             f"{mean_std(result['return_mean'], result['return_std'], 1)}")
 
@@ -121,47 +131,78 @@ def sweep_speed(result: dict, key: str) -> str:
     return f" ({np.mean(speeds):.2f})" if key == "target_speed" and speeds else ""
 
 
-def _sweep_lines(seed: int) -> list[str]:
-    """Success rates of the reference policy across friction, slope, landing and walking speed."""
-    lines = ["## Limits: success over parameter sweeps", "",
-             f"{SWEEP_SEEDS} seeded episodes per cell (seeds {seed}-{seed + SWEEP_SEEDS - 1}).", ""]
-    for title, (task, key, values, extra) in tqdm({**SWEEPS, **WALK_SWEEPS}.items(), desc="sweeps"):
-        lines += [f"### {title}", "", "| body | " + " | ".join(str(v) for v in values) + " |",
-                  "|---|" + "---|" * len(values)]
+def _evaluate_cell(cell: tuple) -> dict:
+    """The reference policy on one (id, seeds, kwargs) cell: a worker's job."""
+    eid, seeds, kwargs = cell
+    register_all()
+    return evaluate(eid, reference_policy, seeds, kwargs, progress=False)
+
+
+def evaluate_cells(cells: list[tuple], workers: int, desc: str) -> list[dict]:
+    """Every cell's result, in order, from ``workers`` processes (one PyBullet client each); every episode
+    is seeded, so the results are the same for any number of workers."""
+    bar = {"desc": desc, "total": len(cells), "disable": not sys.stderr.isatty()}
+    if workers <= 1:
+        return [_evaluate_cell(cell) for cell in tqdm(cells, **bar)]
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        return list(tqdm(pool.imap(_evaluate_cell, cells), **bar))
+
+
+def _sweep_cells(seed: int) -> list[tuple[str, str, str, object, tuple]]:
+    """(title, body, key, value, cell) of every sweep cell, in table order."""
+    seeds = tuple(range(seed, seed + SWEEP_SEEDS))
+    out = []
+    for title, (task, key, values, extra) in {**SWEEPS, **WALK_SWEEPS}.items():
         for body, tasks in BODY_TASKS.items():
             if task not in tasks or is_walk(body, task) != (title in WALK_SWEEPS):
                 continue  # a biped's incline is a walk: it has its own slope sweep
-            cells = []
             for value in values:
                 kwargs = {**(extra(value) if callable(extra) else extra),
                           key: (value, value) if key.endswith("_range") else value}
-                result = evaluate(env_id(body, task), reference_policy, range(seed, seed + SWEEP_SEEDS), kwargs,
-                                  progress=False)
-                cells.append(f"{result['success_rate']:.0%}" + sweep_speed(result, key))
-            lines.append(f"| {body} | " + " | ".join(cells) + " |")
+                out.append((title, body, key, value, (env_id(body, task), seeds, kwargs)))
+    return out
+
+
+def _sweep_lines(sweeps: list, results: list[dict], seed: int) -> list[str]:
+    """Success rates of the reference policy across friction, slope, landing and walking speed."""
+    lines = ["## Limits: success over parameter sweeps", "",
+             f"{SWEEP_SEEDS} seeded episodes per cell (seeds {seed}-{seed + SWEEP_SEEDS - 1}); in brackets the "
+             "95 % Wilson interval.", ""]
+    rows: dict = {}
+    for (title, body, key, value, _), result in zip(sweeps, results):
+        rows.setdefault(title, {}).setdefault(body, []).append(success_cell(result) + sweep_speed(result, key))
+    for title, (_, _, values, _) in {**SWEEPS, **WALK_SWEEPS}.items():
+        lines += [f"### {title}", "", "| body | " + " | ".join(str(v) for v in values) + " |",
+                  "|---|" + "---|" * len(values)]
+        lines += [f"| {body} | " + " | ".join(cells) + " |" for body, cells in rows.get(title, {}).items()]
         lines.append("")
     return lines
 
 
-def _ground_lines(results: dict, seed: int) -> list[str]:
-    """The reference policy on the thesis' ground model (4.3) beside PyBullet's contact: each id's random
-    scenario over the first SWEEP_SEEDS seeds of the main table (whose episodes give the PyBullet figure)
-    and its thesis scenario."""
-    seeds = list(range(seed, seed + SWEEP_SEEDS))
+def _ground_cells(seed: int, episodes: int) -> list[tuple[str, str, tuple]]:
+    """(id, scenario, cell) on the thesis' pads: each id's random scenario over the main table's seeds, and
+    its thesis scenario."""
+    out = []
+    for body, task in JOBS:
+        eid = env_id(body, task)
+        named = ("thesis",) if "thesis" in named_scenarios(body, task) else ()
+        for scenario in ("random", *named):
+            seeds = tuple(range(seed, seed + episodes)) if scenario == "random" else (seed,)
+            out.append((eid, scenario, (eid, seeds, {"scenario": scenario, "contact_model": "thesis"})))
+    return out
+
+
+def _ground_lines(results: dict, ground: list, thesis_pads: list[dict], seed: int, episodes: int) -> list[str]:
+    """The reference policy on the thesis' ground model (4.3) beside PyBullet's contact (the main table's
+    episodes of the same seeds)."""
     lines = ["## The thesis' ground model", "",
              "Success on PyBullet's compliant contact (the default, the main table's episodes) and on the thesis' "
              "anchored spring-damper pads of 4.3 (`contact_model=\"thesis\"`, bipeds.envs.contact): the random "
-             f"scenario over seeds {seeds[0]}-{seeds[-1]}, the thesis scenario once.", "",
+             f"scenario over seeds {seed}-{seed + episodes - 1}, the thesis scenario once.", "",
              "| id | scenario | pybullet | thesis |", "|---|---|---|---|"]
-    for body, task in tqdm(JOBS, desc="thesis ground model"):
-        eid = env_id(body, task)
-        thesis = "thesis" in named_scenarios(body, task)
-        for scenario, runs in (("random", seeds), *((("thesis", [seed]),) if thesis else ())):
-            ours = results[f"{eid}:{scenario}"]["episodes"][:len(runs)]
-            theirs = evaluate(eid, reference_policy, runs, {"scenario": scenario, "contact_model": "thesis"},
-                              progress=False)
-            lines.append(f"| `{eid}` | {scenario} | {np.mean([e['is_success'] for e in ours]):.0%} | "
-                         f"{theirs['success_rate']:.0%} |")
+    for (eid, scenario, _), theirs in zip(ground, thesis_pads):
+        lines.append(f"| `{eid}` | {scenario} | {success_cell(results[f'{eid}:{scenario}'])} | "
+                     f"{success_cell(theirs)} |")
     return lines + [""]
 
 
@@ -179,28 +220,56 @@ def write_html(markdown_path: Path) -> Path:
     return path
 
 
-def write_reference_report(out: Path = Path("reports/reference"), episodes: int = 10, seed: int = 0,
-                           media: bool = True) -> Path:
-    """Evaluate the reference policy on every id and write ``out/README.md``."""
+def _table_cells(seed: int, episodes: int) -> list[tuple[str, str, tuple]]:
+    """(id, scenario label, cell) of the main table: each id's random scenario (and a biped's variants of its
+    task) over ``episodes`` seeds, each named scenario once."""
+    out = []
+    for body, task in JOBS:
+        eid = env_id(body, task)
+        seeds = tuple(range(seed, seed + episodes))
+        scenarios = [("random", {"scenario": "random"}, seeds)]
+        for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b2d") else ():
+            scenarios.append((label, {"scenario": "random", **variant}, seeds))
+        scenarios += [(name, {"scenario": name}, (seed,)) for name in named_scenarios(body, task)]
+        out += [(eid, label, (eid, runs, kwargs)) for label, kwargs, runs in scenarios]
+    return out
+
+
+def versions_line() -> str:
+    """The platform and the versions of the packages the figures depend on (the report's footer)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    names = ("numpy", "scipy", "pybullet", "gymnasium", "control", "torch", "stable_baselines3")
+    found = []
+    for name in names:
+        try:
+            found.append(f"{name} {version(name)}")
+        except PackageNotFoundError:
+            found.append(f"{name} -")
+    return f"Python {platform.python_version()} on {platform.platform()} ({platform.machine()}); " + ", ".join(found)
+
+
+def write_reference_report(out: Path = Path("reports/reference"), episodes: int = 20, seed: int = 0,
+                           media: bool = True, workers: int = 1) -> Path:
+    """Evaluate the reference policy on every id and write ``out/README.md`` (episodes in ``workers``
+    processes; the figures do not depend on how many)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
+    table, ground, sweeps = _table_cells(seed, episodes), _ground_cells(seed, episodes), _sweep_cells(seed)
+    evaluated = evaluate_cells([c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps],
+                               workers, "reference report")
     rows, media_rows, results = [], [], {}
-    for body, task in tqdm(JOBS, desc="reference report"):
-        eid = env_id(body, task)
-        scenarios = [("random", {"scenario": "random"}, list(range(seed, seed + episodes)))]
-        for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b2d") else ():
-            scenarios.append((label, {"scenario": "random", **variant}, list(range(seed, seed + episodes))))
-        named = named_scenarios(body, task)
-        scenarios += [(name, {"scenario": name}, [seed]) for name in named]
-        for label, kwargs, seeds in scenarios:
-            result = evaluate(eid, reference_policy, seeds, kwargs, progress=False)
-            stem = label.replace(", ", "-").replace(" ", "-")
-            results[f"{eid}:{stem}"] = result
-            save(result, out / "data" / f"{eid.split('/')[1]}-{stem}.json")
-            rows.append(f"| `{eid}` | {label} | {len(seeds)} | {result_cells(result)} | {walk_cells(result)} |")
-        if media:
-            media_rows.append((eid, is_walk(body, task), _media(eid, named[0], seed, out)))
+    for (eid, label, (_, seeds, _)), result in zip(table, evaluated):
+        stem = label.replace(", ", "-").replace(" ", "-")
+        results[f"{eid}:{stem}"] = result
+        save(result, out / "data" / f"{eid.split('/')[1]}-{stem}.json")
+        rows.append(f"| `{eid}` | {label} | {len(seeds)} | {result_cells(result)} | {walk_cells(result)} |")
+    if media:
+        for body, task in tqdm(JOBS, desc="media", disable=not sys.stderr.isatty()):
+            eid = env_id(body, task)
+            media_rows.append((eid, is_walk(body, task), _media(eid, named_scenarios(body, task)[0], seed, out)))
+    thesis_pads = evaluated[len(table):len(table) + len(ground)]
 
     lines = [
         "# Reference-policy evaluation report", "",
@@ -232,9 +301,9 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
     if media:
         lines += gait_section(out, seed)
-    lines += _ground_lines(results, seed)
-    lines += _sweep_lines(seed)
-    lines += [f"_Run on {platform.node() or 'unknown host'} ({platform.processor() or platform.machine()}), "
+    lines += _ground_lines(results, ground, thesis_pads, seed, episodes)
+    lines += _sweep_lines(sweeps, evaluated[len(table) + len(ground):], seed)
+    lines += [f"_{versions_line()}; {workers} worker process{'es' if workers > 1 else ''}, "
               f"{time.time() - started:.0f} s._", ""]
     (out / "README.md").write_text("\n".join(lines))
     (out / "summary.json").write_text(json.dumps(

@@ -9,8 +9,8 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="1.57079633 1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="0.2"/></geometry>
-      <material name="pelvis_colour"><color rgba="0.35 0.45 0.75 1"/></material>
+      <geometry><cylinder radius="0.1" length="0.2"/></geometry>
+      <material name="pelvis_colour"><color rgba="0.55 0.55 0.6 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 0" rpy="1.57079633 1.57079633 0"/>
@@ -38,8 +38,8 @@
     </inertial>
     <visual>
       <origin xyz="1 0 0" rpy="0 1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="2"/></geometry>
-      <material name="torso_colour"><color rgba="0.35 0.45 0.75 1"/></material>
+      <geometry><cylinder radius="0.1" length="2"/></geometry>
+      <material name="torso_colour"><color rgba="0.55 0.55 0.6 1"/></material>
     </visual>
     <collision>
       <origin xyz="1 0 0" rpy="0 1.57079633 0"/>
@@ -74,8 +74,8 @@
     </inertial>
     <visual>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
-      <material name="right_thigh_colour"><color rgba="0.75 0.55 0.3 1"/></material>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
+      <material name="right_thigh_colour"><color rgba="0.8 0.55 0.25 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>
@@ -97,8 +97,8 @@
     </inertial>
     <visual>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
-      <material name="right_shank_colour"><color rgba="0.75 0.55 0.3 1"/></material>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
+      <material name="right_shank_colour"><color rgba="0.8 0.55 0.25 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.19 0 0" rpy="0 -1.57079633 0"/>
@@ -133,8 +133,8 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05" length="0.3"/></geometry>
-      <material name="right_foot_colour"><color rgba="0.75 0.55 0.3 1"/></material>
+      <geometry><cylinder radius="0.1" length="0.3"/></geometry>
+      <material name="right_foot_colour"><color rgba="0.8 0.55 0.25 1"/></material>
     </visual>
   </link>
   <joint name="right_frontal_ankle" type="continuous">
@@ -165,7 +165,7 @@
     </inertial>
     <visual>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
       <material name="left_thigh_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
     <collision>
@@ -188,7 +188,7 @@
     </inertial>
     <visual>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
       <material name="left_shank_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
     <collision>
@@ -224,7 +224,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05" length="0.3"/></geometry>
+      <geometry><cylinder radius="0.1" length="0.3"/></geometry>
       <material name="left_foot_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
   </link>
@@ -256,7 +256,7 @@
     </inertial>
     <visual>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
       <material name="left_arm_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
     <collision>
@@ -303,8 +303,8 @@
     </inertial>
     <visual>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
-      <material name="right_arm_colour"><color rgba="0.75 0.55 0.3 1"/></material>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
+      <material name="right_arm_colour"><color rgba="0.8 0.55 0.25 1"/></material>
     </visual>
     <collision>
       <origin xyz="-0.25 0 0" rpy="0 -1.57079633 0"/>

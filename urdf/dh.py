@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bipeds.urdf.model import BodyModel, Inertial, Joint, Link, Shape
-from bipeds.urdf.parameters import (ANKLE_MARGIN, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_MASS, EXTENSION_RANGE,
+from bipeds.urdf.parameters import (ANKLE_MARGIN, BODY_COLOUR, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_MASS, EXTENSION_RANGE,
                                      FOOT_DROP, FOOT_HEEL, PAD_COLOUR, PAD_RADIUS, ROD_RADIUS, SIDE_COLOURS)
 
 BASE_ROWS = 6  # rows 1-3 translate the base, rows 4-6 turn it
@@ -207,7 +207,8 @@ class SpatialBody:
             return Link(name, None, joint=joint, role="frame", side=_side(name))
         u, start, length = self._rod(name, zero, children)
         inertial = rod_inertial(spec.mass, u, start, length)
-        visuals = (rod_shape(u, start, start + length, DRAW_RADIUS, SIDE_COLOURS[spec.side], f"{name}_colour"),)
+        colour = BODY_COLOUR if spec.role in ("body", "pelvis") else SIDE_COLOURS[spec.side]
+        visuals = (rod_shape(u, start, start + length, DRAW_RADIUS, colour, f"{name}_colour"),)
         end = start + length - self._collision_margin(name, children)
         collisions = () if spec.role == "foot" or end - start <= 1e-9 else (
             rod_shape(u, start, end, ROD_RADIUS * 0.5),)

@@ -41,8 +41,8 @@
     </inertial>
     <visual>
       <origin xyz="0 0 1" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.05" length="2"/></geometry>
-      <material name="torso_colour"><color rgba="0.35 0.45 0.75 1"/></material>
+      <geometry><cylinder radius="0.1" length="2"/></geometry>
+      <material name="torso_colour"><color rgba="0.55 0.55 0.6 1"/></material>
     </visual>
     <collision>
       <origin xyz="0 0 1" rpy="0 0 0"/>
@@ -63,7 +63,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.25" rpy="0 3.14159265 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
       <material name="thigh_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
     <collision>
@@ -86,7 +86,7 @@
     </inertial>
     <visual>
       <origin xyz="0 0 -0.25" rpy="0 3.14159265 0"/>
-      <geometry><cylinder radius="0.05" length="0.5"/></geometry>
+      <geometry><cylinder radius="0.1" length="0.5"/></geometry>
       <material name="shank_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
     <collision>

@@ -51,10 +51,11 @@ PAD_STIFFNESS = 5000.0  # N/m, pad contact stiffness (6 mm static deflection for
 PAD_DAMPING = 300.0  # N s/m, pad contact damping
 PAD_INTEGRAL_GAIN = 25000.0  # N/(m s), the thesis pad's integral on its slip (4.3): k / k_i = 0.2 s
 ROD_RADIUS = 0.03  # m, radius used for the axial inertia and the drawing
-DRAW_RADIUS = 0.05  # m, radius of the drawn rods (drawing only)
+DRAW_RADIUS = 0.1  # m, radius of the drawn rods (drawing only: wide enough to see in a 320 x 240 frame)
 COLLISION_MARGIN = 0.12  # m kept free at a leg's distal end: a compliant pad sinks this deep on a hard landing
 ANKLE_MARGIN = 0.08  # m of a shank above its ankle without collision geometry
-SIDE_COLOURS = {"left": "0.35 0.45 0.75 1", "right": "0.75 0.55 0.3 1", "": "0.35 0.45 0.75 1"}  # legs told apart
+SIDE_COLOURS = {"left": "0.35 0.45 0.75 1", "right": "0.8 0.55 0.25 1", "": "0.35 0.45 0.75 1"}  # legs told apart
+BODY_COLOUR = "0.55 0.55 0.6 1"  # the torso and pelvis, apart from the legs
 PAD_COLOUR = "0.85 0.3 0.2 1"
 # link_masses / link_lengths a user may set: a rod's inertia tensor is physical (PyBullet zeroes it otherwise) while
 # twice its m l^2 / 12 across exceeds its axial m r^2 / 2, i.e. l >= sqrt(3) ROD_RADIUS = 0.052 m

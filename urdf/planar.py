@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 from bipeds.urdf.model import PITCH_AXIS, BodyModel, Inertial, Joint, Link, Shape, mount_links, root_joint
-from bipeds.urdf.parameters import (ANKLE_MARGIN, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_RANGE, PAD_COLOUR,
+from bipeds.urdf.parameters import (ANKLE_MARGIN, BODY_COLOUR, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_RANGE, PAD_COLOUR,
                                      ROD_RADIUS, SIDE_COLOURS, BodyParameters, Segment)
 
 JOINT_ROLES = {"hip": "sagittal_hip", "knee": "knee", "ankle": "ankle", "leg_extension": "extension"}
@@ -72,7 +72,7 @@ def planar_model(body: BodyParameters) -> BodyModel:
     collision), then its spherical pads on fixed mounts."""
     links = list(mount_links(body.plane, body.segments[0].name))
     for seg in body.segments:
-        colour = SIDE_COLOURS[seg.side]
+        colour = BODY_COLOUR if seg.role == "body" else SIDE_COLOURS[seg.side]
         collisions = () if seg.role == "foot" else _rod(seg, seg.start, _collision_end(body, seg), ROD_RADIUS * 0.5, None)
         joint = root_joint(body.plane) if seg.parent is None else _segment_joint(body, seg)
         links.append(Link(seg.name, _rod_inertial(seg), _rod(seg, seg.start, seg.end, DRAW_RADIUS, colour),
