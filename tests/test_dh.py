@@ -222,3 +222,14 @@ def test_footed_spatial_bodies_stand_on_their_pads(key):
         np.testing.assert_allclose(reading.pad_forces, reading.pad_forces_3d[:, [0, 2]])
     finally:
         client.disconnect()
+
+
+def test_list_bodies_prints_every_record_with_its_dof(capsys):
+    from bipeds import cli
+
+    cli.main(["list", "--bodies"])
+    lines = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()}
+    assert len(lines) == len(RECORDS) == 17
+    for key, dof in THESIS_DOF.items():
+        assert f"dof={dof} " in lines[key] and "mount=floating" in lines[key]
+    assert "tasks=drop,balance,walk,incline,stairs" in lines["b2d-7link"]

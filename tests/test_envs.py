@@ -312,3 +312,39 @@ def test_many_resets_of_one_env_do_not_grow_memory():
         assert _rss_mb() - rss < 10.0
     finally:
         env.close()
+
+
+def _trajectory_digests(ids, steps=120):
+    """A digest of every id's seeded rollout (observations and rewards under seeded random actions)."""
+    import hashlib
+
+    digests = {}
+    for env_id in ids:
+        env = gym.make(env_id)
+        actions = np.random.default_rng(11).uniform(-1, 1, (steps,) + env.action_space.shape)
+        digest = hashlib.sha256()
+        obs, _ = env.reset(seed=11)
+        digest.update(obs.tobytes())
+        for action in actions:
+            obs, reward, terminated, truncated, _ = env.step(action)
+            digest.update(obs.tobytes() + np.float64(reward).tobytes())
+            if terminated or truncated:
+                break
+        env.close()
+        digests[env_id] = digest.hexdigest()
+    return digests
+
+
+def test_every_id_is_bit_exact_across_processes():
+    """The same seed gives the same trajectory in a fresh interpreter as here."""
+    import json
+    import subprocess
+    import sys
+
+    code = ("import json, sys; sys.path.insert(0, 'tests'); import bipeds.envs; from test_envs import "
+            f"_trajectory_digests; print(json.dumps(_trajectory_digests({IDS!r})))")
+    child = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600,
+                           cwd=str(__import__("pathlib").Path(__file__).resolve().parents[1]))
+    assert child.returncode == 0, child.stderr[-2000:]
+    theirs = json.loads(child.stdout.strip().splitlines()[-1])
+    assert _trajectory_digests(IDS) == theirs
