@@ -220,3 +220,28 @@ def test_record_video_writes_an_episode(tmp_path):
         env.close()
     videos = list(tmp_path.glob("*.mp4"))
     assert videos and videos[0].stat().st_size > 1000
+
+
+def test_the_default_camera_frames_the_body_on_the_ground_line_with_visible_links():
+    """rgb_array: the body fills about half the frame height, stands on the ground's edge, its torso several
+    pixels wide, its legs in two colours."""
+    env = bipeds.make("b2d-7link", "balance", scenario="still", render_mode="rgb_array")
+    try:
+        env.reset(seed=0)
+        image = env.render().astype(int)
+    finally:
+        env.close()
+    height, width, _ = image.shape
+    drawn = (image < 240).any(axis=2)
+    ground_top = int(np.flatnonzero(drawn.mean(axis=1) > 0.9)[0])  # the first row that is all ground
+    body = drawn[:ground_top]
+    rows = np.flatnonzero(body.any(axis=1))
+    assert 0.35 <= (rows.max() - rows.min() + 1) / height <= 0.65
+    assert ground_top - rows.max() <= 3, "the feet stand on the ground's edge"
+    front = ground_top + int(np.argmax(np.abs(image[ground_top:, 0] - image[-1, 0]).sum(axis=1) < 10))
+    assert front - ground_top <= 12, "the ground's top face is seen edge-on: a thin band"
+    assert not (np.abs(image[front:] - image[-1, 0]).sum(axis=2) > 60).any(), "no body below the ground's edge"
+    torso_row = body[rows.min() + (rows.max() - rows.min()) // 4]
+    assert torso_row.sum() >= 5, "the torso is drawn several pixels wide"
+    red, blue = image[:ground_top, :, 0], image[:ground_top, :, 2]
+    assert ((blue > red + 40) & body).sum() > 20 and ((red > blue + 40) & body).sum() > 20, "legs in two colours"
