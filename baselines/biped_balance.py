@@ -24,8 +24,8 @@ import numpy as np
 from bipeds.baselines.lqr import balance_gains
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.servo import capped_gains, joint_inertias
-from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.bodies import record
+from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import EXTENSION_RANGE, BodyParameters
 from bipeds.urdf.poses import free_leg_pose, level_extensions, virtual_leg
 

@@ -17,8 +17,8 @@ from functools import lru_cache
 import control
 import numpy as np
 
-from bipeds.urdf.linearize import LinearModel, pinned_model
 from bipeds.urdf.bodies import record
+from bipeds.urdf.linearize import LinearModel, pinned_model
 from bipeds.urdf.parameters import BodyParameters
 
 

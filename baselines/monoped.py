@@ -17,8 +17,8 @@ import numpy as np
 
 from bipeds.baselines.landing import touchdown_angle
 from bipeds.baselines.lqr import balance_gains
-from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.bodies import RECORDS
+from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import GRAVITY, BodyParameters
 
 FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos (in a long flight)

@@ -76,9 +76,9 @@ import numpy as np
 
 from bipeds.baselines.biped_balance import ObservationLayout
 from bipeds.baselines.computed_torque import ComputedTorque, Demand
-from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.envs.terrain import Stairs
 from bipeds.urdf.bodies import record
+from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, LEG_ROLES, BodyParameters
 
 BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0}  # rad/s, critically damped

@@ -32,7 +32,6 @@ thesis' "smaller time step", 4.3); this runs at the default 1/240 s.
 from __future__ import annotations
 
 import functools
-import math
 
 import numpy as np
 import pybullet as p

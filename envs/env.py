@@ -14,15 +14,15 @@ import pybullet as p
 from gymnasium import spaces
 from pybullet_utils import bullet_client
 
+from bipeds.checks import checked_bool, checked_choice, checked_integer, checked_mapping, checked_number
 from bipeds.envs import posture
 from bipeds.envs.contact import CONTACT_MODELS, ThesisPads
 from bipeds.envs.registry import task_class, task_variant
-from bipeds.checks import checked_bool, checked_choice, checked_integer, checked_mapping, checked_number
 from bipeds.envs.terrain import Terrain
 from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.generate import body_urdf, urdf_path
-from bipeds.urdf.physics import Body
 from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS
+from bipeds.urdf.physics import Body
 
 # the follow camera: its eye just above the ground under the body, so the ground is an edge the pads stand on,
 # looking up at a point CAMERA_HEIGHT above it from CAMERA_DISTANCE away (a 3 m body fills about half the frame)

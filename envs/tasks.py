@@ -30,9 +30,9 @@ import math
 
 import numpy as np
 
+from bipeds.checks import checked_choice, checked_number, checked_range
 from bipeds.envs import posture
 from bipeds.envs.rewards import tolerance
-from bipeds.checks import checked_choice, checked_number, checked_range
 from bipeds.urdf.bodies import RECORDS, record
 from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS
 from bipeds.urdf.poses import free_leg_pose, level_extensions
@@ -149,7 +149,12 @@ class Drop(Task):
 
     @classmethod
     def named_scenarios(cls, body) -> tuple[str, ...]:
-        return ("thesis", "still")
+        return ("thesis", "still") if body.drop else ()
+
+    def bind(self, params) -> None:
+        if self.scenario != "random" and record(params.key).drop is None:
+            raise ValueError(f"scenario {self.scenario!r} starts from the thesis' drop of the body, and the thesis "
+                             f"gives none for {params.key}; use 'random'")
 
     def __init__(self, scenario: str = "random", drop_height=(0.05, 0.5), vx_range=(-1.0, 1.0),
                  vz_range=(-1.0, 2.0), reset_noise_scale: float = 0.1):

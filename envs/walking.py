@@ -30,10 +30,10 @@ import math
 
 import numpy as np
 
+from bipeds.checks import checked_choice, checked_integer, checked_number
 from bipeds.envs.gait import GaitTracker
 from bipeds.envs.rewards import tolerance
 from bipeds.envs.tasks import Task
-from bipeds.checks import checked_choice, checked_integer, checked_number
 from bipeds.envs.terrain import Stairs
 from bipeds.urdf.poses import level_extensions
 

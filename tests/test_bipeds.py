@@ -10,12 +10,12 @@ from bipeds.baselines import reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
 from bipeds.baselines.lqr import balance_gains
 from bipeds.envs.gait import GaitTracker
-from bipeds.urdf.kinematics import PlanarKinematics
-from bipeds.urdf.poses import free_leg_pose, virtual_leg
 from bipeds.envs.terrain import Stairs
 from bipeds.envs.walking import SPEED_TOLERANCE
 from bipeds.train.evaluate import run_episode
 from bipeds.urdf.bodies import BODIES, body_parameters
+from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.poses import free_leg_pose, virtual_leg
 
 BIPEDS = ["b2d-3link", "b2d-5link", "b2d-7link"]
 

@@ -20,8 +20,8 @@ linear equations 4.41-4.44 drop the coupling terms; this keeps them.)
 import numpy as np
 import pytest
 
-from bipeds.urdf.linearize import pinned_model
 from bipeds.urdf.bodies import BODIES
+from bipeds.urdf.linearize import pinned_model
 from bipeds.urdf.parameters import GRAVITY
 
 

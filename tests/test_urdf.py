@@ -7,8 +7,8 @@ import pybullet as p
 import pytest
 from pybullet_utils import bullet_client
 
-from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.bodies import BODIES, all_parameter_sets
+from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS, BodyParameters
 
 _KNEE_LEG = {"thigh": (0.5, 0.5), "shank": (0.5, 0.5)}

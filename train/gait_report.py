@@ -18,9 +18,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from bipeds.baselines import reference_policy  # noqa: E402
-from bipeds.urdf.kinematics import PlanarKinematics  # noqa: E402
 from bipeds.envs.registry import env_id  # noqa: E402
 from bipeds.train.evaluate import run_episode  # noqa: E402
+from bipeds.urdf.kinematics import PlanarKinematics  # noqa: E402
 from bipeds.urdf.parameters import GRAVITY  # noqa: E402
 
 WALKERS = ("b2d-3link", "b2d-5link", "b2d-7link")

@@ -268,7 +268,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     if media:
         for body, task in tqdm(JOBS, desc="media", disable=not sys.stderr.isatty()):
             eid = env_id(body, task)
-            media_rows.append((eid, is_walk(body, task), _media(eid, named_scenarios(body, task)[0], seed, out)))
+            filmed = (*named_scenarios(body, task), "random")[0]  # the thesis scenario where there is one
+            media_rows.append((eid, is_walk(body, task), _media(eid, filmed, seed, out)))
     thesis_pads = evaluated[len(table):len(table) + len(ground)]
 
     lines = [
