@@ -115,7 +115,7 @@ def _eval(args) -> str:
         check_writable(Path(args.json), "--json")
     env_kwargs = _key_values(args.env_kwargs, "--env-kwargs")
     result = evaluate(args.env_id, policy_factory(args.policy), range(args.seed, args.seed + args.episodes),
-                      env_kwargs, progress=sys.stderr.isatty())
+                      env_kwargs, progress=sys.stderr.isatty(), workers=args.workers, ray=args.ray)
     result["policy"] = args.policy
     low, high = result["success_interval_95"]
     summary = (f"{args.env_id} policy={args.policy}: success {result['success_rate']:.0%} [{low:.0%}, {high:.0%}] "
@@ -176,7 +176,8 @@ def _report(args) -> str:
     pages = {}
     if not args.comparison_only:
         pages["reference"] = lambda folder: write_reference_report(folder, episodes=args.episodes, seed=args.seed,
-                                                                   media=not args.no_media, workers=args.workers)
+                                                                   media=not args.no_media, workers=args.workers,
+                                                                   ray=args.ray)
     if not args.reference_only:
         from bipeds.train.comparison import write_comparison
 
@@ -189,6 +190,15 @@ def _report(args) -> str:
             html = write_html(page)
         written += [out / name / page.name, out / name / html.name]
     return "\n".join(map(str, written))
+
+
+def _parallel_options(command) -> None:
+    """``--workers`` and ``--ray``: where the episodes run (the figures do not depend on it)."""
+    command.add_argument("--workers", type=_at_least(1), default=os.cpu_count() or 1,
+                         help="worker processes for the episodes (default: the cores); results do not depend on it")
+    command.add_argument("--ray", metavar="ADDRESS",
+                         help="run the episodes as Ray tasks on the cluster at ADDRESS ('auto': the one this machine "
+                              "joined with `ray start`); needs pip install -e '.[ray]'")
 
 
 def _parser() -> Parser:
@@ -217,6 +227,7 @@ def _parser() -> Parser:
         cmd.set_defaults(func=func)
         if name == "eval":
             cmd.add_argument("--episodes", type=_at_least(1), default=10)
+            _parallel_options(cmd)
             cmd.add_argument("--json", type=_json_path,
                              help="write the results as JSON (and CSV beside it); - prints the JSON on stdout")
         else:
@@ -247,9 +258,7 @@ def _parser() -> Parser:
                       help="only the PPO comparison (after shipping an agent)")
     report.add_argument("--episodes", type=_at_least(1), default=20,
                         help="seeded episodes of each id's random scenario")
-    report.add_argument("--workers", type=_at_least(1), default=os.cpu_count() or 1,
-                        help="worker processes for the reference episodes (default: the cores); the figures do not "
-                             "depend on it")
+    _parallel_options(report)
     report.add_argument("--seed", type=_at_least(0), default=0, help="first seed")
     report.add_argument("--no-media", action="store_true", help="skip plots and GIFs")
     report.set_defaults(func=_report)

@@ -18,6 +18,8 @@ import numpy as np
 from tqdm import tqdm
 
 import bipeds.envs  # noqa: F401  (registers the ids)
+from bipeds.envs.registry import register_all
+from bipeds.train.parallel import run_jobs
 from bipeds.urdf.parameters import GRAVITY
 
 
@@ -120,25 +122,51 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
     return metrics, trajectory
 
 
-def evaluate(env_id: str, policy_factory, seeds, env_kwargs: dict | None = None, progress: bool = True) -> dict:
-    """Evaluate the policy made by ``policy_factory(env)`` on ``env_id`` over ``seeds``.
+def evaluate(env_id: str, policy_factory, seeds, env_kwargs: dict | None = None, progress: bool = True,
+             workers: int = 1, ray: str | None = None) -> dict:
+    """Evaluate the policy made by ``policy_factory(env)`` on ``env_id`` over ``seeds``, in ``workers``
+    processes or as Ray tasks on the cluster at ``ray`` (the seeds split among them: the results are
+    the same as in one process, byte for byte).
 
     Returns a JSON-ready dict: ``env_id``, ``env_kwargs``, ``success_rate``
     (with a 95 % Wilson interval), mean/std of return and time to balance,
     and ``episodes`` (one :class:`EpisodeMetrics` dict each, with ``return``).
     """
+    seeds = [int(s) for s in seeds]
+    if workers <= 1 and ray is None:
+        episodes = _episodes((env_id, policy_factory, seeds, env_kwargs, progress))
+    else:
+        _check_policy(env_id, policy_factory, env_kwargs)  # a policy that does not fit fails here, not in a worker
+        share = max(1, math.ceil(len(seeds) / (2 * max(workers, 1))))  # a few jobs per worker
+        jobs = [(env_id, policy_factory, seeds[k:k + share], env_kwargs, False) for k in range(0, len(seeds), share)]
+        episodes = [row for rows in run_jobs(_episodes, jobs, workers, ray, env_id, progress) for row in rows]
+    return summarise(env_id, env_kwargs or {}, episodes)
+
+
+def _check_policy(env_id: str, policy_factory, env_kwargs: dict | None) -> None:
+    env = gym.make(env_id, **(env_kwargs or {}))
+    try:
+        policy_factory(env)
+    finally:
+        env.close()
+
+
+def _episodes(job: tuple) -> list[dict]:
+    """One job of :func:`evaluate`: its seeds' episodes in one environment."""
+    env_id, policy_factory, seeds, env_kwargs, progress = job
+    register_all()
     env = gym.make(env_id, **(env_kwargs or {}))
     try:
         policy = policy_factory(env)
         episodes = []
-        for seed in tqdm(list(seeds), desc=env_id, disable=not progress, leave=False):
+        for seed in tqdm(seeds, desc=env_id, disable=not progress, leave=False):
             metrics, _ = run_episode(env, policy, seed)
             row = asdict(metrics)
             row["return"] = row.pop("reward")
             episodes.append(row)
     finally:
         env.close()
-    return summarise(env_id, env_kwargs or {}, episodes)
+    return episodes
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:

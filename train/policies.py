@@ -72,20 +72,43 @@ def load_agent(path: str | Path) -> NormalisedAgent:
     return NormalisedAgent(model, normaliser, path, env_id)
 
 
+class ShippedAgent:
+    """``factory(env)``: the shipped PPO agent of the env's id (picklable, for worker processes)."""
+
+    def __call__(self, env) -> NormalisedAgent:
+        from bipeds.train.agents import agent_dir, shipped_ids
+
+        env_id = env.spec.id
+        if env_id not in shipped_ids():
+            raise FileNotFoundError(f"--policy ppo: no shipped agent for {env_id}; shipped: {shipped_ids()}")
+        return load_agent(agent_dir(env_id) / "model.zip").check(env)
+
+
+class SavedAgent:
+    """``factory(env)``: the agent saved at ``path``, loaded once here (so a bad path fails at once) and
+    again in a worker process that unpickles the factory."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self._agent = load_agent(self.path)
+
+    def __getstate__(self):
+        return {"path": self.path}
+
+    def __setstate__(self, state):
+        self.path, self._agent = state["path"], None
+
+    def __call__(self, env) -> NormalisedAgent:
+        if self._agent is None:
+            self._agent = load_agent(self.path)
+        return self._agent.check(env)
+
+
 def policy_factory(spec: str):
     """``"reference"``, ``"ppo"`` (the shipped agent of the env's id) or the path of a saved agent
-    -> ``factory(env) -> policy``; a saved agent is loaded at once, and refused by an env it does not fit."""
+    -> ``factory(env) -> policy``, picklable; a saved agent is refused by an env it does not fit."""
     if spec == "reference":
         return reference_policy
     if spec == "ppo":
-        from bipeds.train.agents import agent_dir, shipped_ids
-
-        def shipped(env):
-            env_id = env.spec.id
-            if env_id not in shipped_ids():
-                raise FileNotFoundError(f"--policy ppo: no shipped agent for {env_id}; shipped: {shipped_ids()}")
-            return load_agent(agent_dir(env_id) / "model.zip").check(env)
-
-        return shipped
-    agent = load_agent(spec)
-    return agent.check
+        return ShippedAgent()
+    return SavedAgent(spec)

@@ -10,7 +10,6 @@ like Figs 6.1, 6.7 and 6.13.  Everything in the folder is generated.
 from __future__ import annotations
 
 import json
-import multiprocessing
 import platform
 import sys
 import time
@@ -24,6 +23,7 @@ from bipeds.baselines.biped_balance import one_foot_gains
 from bipeds.envs.registry import BODY_TASKS, env_id, register_all, task_class
 from bipeds.train.evaluate import evaluate, save
 from bipeds.train.gait_report import gait_section
+from bipeds.train.parallel import run_jobs
 from bipeds.train.plots import episode_media
 from bipeds.urdf.bodies import body_parameters, record
 
@@ -138,14 +138,10 @@ def _evaluate_cell(cell: tuple) -> dict:
     return evaluate(eid, reference_policy, seeds, kwargs, progress=False)
 
 
-def evaluate_cells(cells: list[tuple], workers: int, desc: str) -> list[dict]:
-    """Every cell's result, in order, from ``workers`` processes (one PyBullet client each); every episode
-    is seeded, so the results are the same for any number of workers."""
-    bar = {"desc": desc, "total": len(cells), "disable": not sys.stderr.isatty()}
-    if workers <= 1:
-        return [_evaluate_cell(cell) for cell in tqdm(cells, **bar)]
-    with multiprocessing.get_context("spawn").Pool(workers) as pool:
-        return list(tqdm(pool.imap(_evaluate_cell, cells), **bar))
+def evaluate_cells(cells: list[tuple], workers: int, desc: str, ray: str | None = None) -> list[dict]:
+    """Every cell's result, in order, from ``workers`` processes or Ray tasks (:mod:`bipeds.train.parallel`);
+    the same for any number of them."""
+    return run_jobs(_evaluate_cell, cells, workers, ray, desc)
 
 
 def _sweep_cells(seed: int) -> list[tuple[str, str, str, object, tuple]]:
@@ -250,15 +246,15 @@ def versions_line() -> str:
 
 
 def write_reference_report(out: Path = Path("reports/reference"), episodes: int = 20, seed: int = 0,
-                           media: bool = True, workers: int = 1) -> Path:
+                           media: bool = True, workers: int = 1, ray: str | None = None) -> Path:
     """Evaluate the reference policy on every id and write ``out/README.md`` (episodes in ``workers``
-    processes; the figures do not depend on how many)."""
+    processes, or as Ray tasks on the cluster at ``ray``; the figures do not depend on where)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
     table, ground, sweeps = _table_cells(seed, episodes), _ground_cells(seed, episodes), _sweep_cells(seed)
     evaluated = evaluate_cells([c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps],
-                               workers, "reference report")
+                               workers, "reference report", ray)
     rows, media_rows, results = [], [], {}
     for (eid, label, (_, seeds, _)), result in zip(table, evaluated):
         stem = label.replace(", ", "-").replace(" ", "-")

@@ -1,0 +1,46 @@
+"""Episodes in worker processes or Ray tasks give the results of one process, byte for byte."""
+
+import json
+
+import pytest
+
+from bipeds.baselines import reference_policy
+from bipeds.train.evaluate import evaluate
+from bipeds.train.policies import policy_factory
+
+SEEDS = range(3, 8)
+
+
+def _same(a: dict, b: dict) -> bool:
+    return json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+
+
+def test_eval_in_two_workers_is_byte_identical_to_one():
+    one = evaluate("bipeds/M2D3Link-Balance-v0", reference_policy, SEEDS, {"mu": 0.7}, progress=False)
+    two = evaluate("bipeds/M2D3Link-Balance-v0", reference_policy, SEEDS, {"mu": 0.7}, progress=False, workers=2)
+    assert _same(one, two) and len(two["episodes"]) == len(SEEDS)
+
+
+def test_a_shipped_agent_evaluates_in_workers_as_in_one_process():
+    factory = policy_factory("ppo")
+    one = evaluate("bipeds/M2D4Link-Balance-v0", factory, range(2), progress=False)
+    two = evaluate("bipeds/M2D4Link-Balance-v0", factory, range(2), progress=False, workers=2)
+    assert _same(one, two)
+
+
+@pytest.fixture
+def local_ray():
+    ray = pytest.importorskip("ray", reason="Ray is not installed (pip install -e '.[ray]')")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    yield ray
+    ray.shutdown()
+
+
+def test_eval_and_report_cells_as_ray_tasks_match_one_process(local_ray):
+    from bipeds.train.report import _table_cells, evaluate_cells
+
+    one = evaluate("bipeds/B2D5Link-Balance-v0", reference_policy, SEEDS, progress=False)
+    on_ray = evaluate("bipeds/B2D5Link-Balance-v0", reference_policy, SEEDS, progress=False, ray="auto")
+    assert _same(one, on_ray)
+    cells = [(eid, seeds[:2], kwargs) for *_, (eid, seeds, kwargs) in _table_cells(0, 2)][:4]
+    assert _same(evaluate_cells(cells, 1, "cells"), evaluate_cells(cells, 1, "cells", ray="auto"))
