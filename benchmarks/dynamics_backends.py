@@ -26,15 +26,13 @@ base-linear-velocity term).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
-import os
-import sys
 import time
 
 import numpy as np
 import pinocchio as pin
 
+from bipeds.console import stdout_to_stderr
 from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.dynamics import BodyDynamics
 from bipeds.urdf.model import urdf_text
@@ -43,19 +41,6 @@ from bipeds.urdf.record import model_of
 STATES = 5
 STEP = 1e-6
 TIMED_SPAN = 0.02  # seconds of calls per timed run
-
-
-@contextlib.contextmanager
-def stdout_to_stderr():
-    """PyBullet's connection banner goes to the C-level stdout: send file descriptor 1 to stderr meanwhile."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
 
 
 def quaternion(rotation: np.ndarray) -> np.ndarray:
