@@ -169,16 +169,23 @@ def _ship(args) -> str:
     return str(ship(run_dir, yaml.safe_load(config.read_text())["env_id"]))
 
 
+QUICK_EPISODES = 3  # episodes of each id's random scenario in `bipeds report --quick`
+
+
 def _report(args) -> str:
     from bipeds.train.report import write_html, write_reference_report
 
     out = check_writable(Path(args.out), "--out", folder=True)
     pages = {}
-    if not args.comparison_only:
+    if args.quick:  # a first look: a few episodes per id, no sweeps, no comparison, beside the full report
+        pages["quick"] = lambda folder: write_reference_report(folder, episodes=QUICK_EPISODES, seed=args.seed,
+                                                               media=not args.no_media, workers=args.workers,
+                                                               ray=args.ray, quick=True)
+    elif not args.comparison_only:
         pages["reference"] = lambda folder: write_reference_report(folder, episodes=args.episodes, seed=args.seed,
                                                                    media=not args.no_media, workers=args.workers,
                                                                    ray=args.ray)
-    if not args.reference_only:
+    if not (args.reference_only or args.quick):
         from bipeds.train.comparison import write_comparison
 
         pages["comparison"] = lambda folder: write_comparison(folder, episodes=args.ppo_episodes,
@@ -261,6 +268,8 @@ def _parser() -> Parser:
     _parallel_options(report)
     report.add_argument("--seed", type=_at_least(0), default=0, help="first seed")
     report.add_argument("--no-media", action="store_true", help="skip plots and GIFs")
+    report.add_argument("--quick", action="store_true",
+                        help=f"a first look in OUT/quick: {QUICK_EPISODES} episodes per id, no sweeps, no comparison")
     report.set_defaults(func=_report)
     return parser
 

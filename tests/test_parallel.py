@@ -44,3 +44,12 @@ def test_eval_and_report_cells_as_ray_tasks_match_one_process(local_ray):
     assert _same(one, on_ray)
     cells = [(eid, seeds[:2], kwargs) for *_, (eid, seeds, kwargs) in _table_cells(0, 2)][:4]
     assert _same(evaluate_cells(cells, 1, "cells"), evaluate_cells(cells, 1, "cells", ray="auto"))
+
+
+def test_a_quick_report_has_the_main_table_and_no_sweeps(tmp_path, monkeypatch):
+    from bipeds.train import report
+
+    monkeypatch.setattr(report, "JOBS", [("m2d-2link", "balance"), ("b2d-5link", "drop")])
+    page = report.write_reference_report(tmp_path, episodes=2, media=False, workers=1, quick=True).read_text()
+    assert "| `bipeds/M2D2Link-Balance-v0` | random | 2 |" in page and "| `bipeds/B2D5Link-Drop-v0` | thesis | 1 |" in page
+    assert "## Limits" not in page and "## The thesis' ground model" not in page

@@ -246,13 +246,15 @@ def versions_line() -> str:
 
 
 def write_reference_report(out: Path = Path("reports/reference"), episodes: int = 20, seed: int = 0,
-                           media: bool = True, workers: int = 1, ray: str | None = None) -> Path:
+                           media: bool = True, workers: int = 1, ray: str | None = None, quick: bool = False) -> Path:
     """Evaluate the reference policy on every id and write ``out/README.md`` (episodes in ``workers``
-    processes, or as Ray tasks on the cluster at ``ray``; the figures do not depend on where)."""
+    processes, or as Ray tasks on the cluster at ``ray``; the figures do not depend on where).  ``quick``:
+    the main table and the media only, a first look (no gait section, thesis ground model or sweeps)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
-    table, ground, sweeps = _table_cells(seed, episodes), _ground_cells(seed, episodes), _sweep_cells(seed)
+    table = _table_cells(seed, episodes)
+    ground, sweeps = ([], []) if quick else (_ground_cells(seed, episodes), _sweep_cells(seed))
     evaluated = evaluate_cells([c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps],
                                workers, "reference report", ray)
     rows, media_rows, results = [], [], {}
@@ -297,9 +299,10 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                       f"![{eid} image sequence]({m['strip']})", "", f"![{eid} response]({m['plot']})", "",
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
     if media:
-        lines += gait_section(out, seed)
-    lines += _ground_lines(results, ground, thesis_pads, seed, episodes)
-    lines += _sweep_lines(sweeps, evaluated[len(table) + len(ground):], seed)
+        lines += [] if quick else gait_section(out, seed)
+    if not quick:
+        lines += _ground_lines(results, ground, thesis_pads, seed, episodes)
+        lines += _sweep_lines(sweeps, evaluated[len(table) + len(ground):], seed)
     lines += [f"_{versions_line()}; {workers} worker process{'es' if workers > 1 else ''}, "
               f"{time.time() - started:.0f} s._", ""]
     (out / "README.md").write_text("\n".join(lines))
