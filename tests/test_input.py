@@ -16,7 +16,7 @@ def _make(body, task, **kwargs):
 @pytest.mark.parametrize("steps", [6, 12, 20])
 def test_long_flights_name_steps_run_and_speed_when_they_do_not_fit(steps):
     """steps x run beyond what the 12 s episode walks at the command: the message names all three and the fix
-    (it named ``distance``, which stairs do not take)."""
+    (not ``distance``, which stairs do not take)."""
     with pytest.raises(ValueError, match=r"steps=.*run=.*target_speed=.*keep steps x run <= "):
         _make("b2d-7link", "stairs", steps=steps, run=2.0)
 
