@@ -27,16 +27,15 @@ import numpy as np
 import pybullet as p
 from pybullet_utils import bullet_client
 
-from bipeds.urdf.model import urdf_text
+from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES, urdf_text
 from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.record import model_of
 
-BASE_POSITIONS = 7  # a free base's position and quaternion
 BIAS_ORDER = [3, 4, 5, 0, 1, 2]  # calculateInverseDynamics' free-base rows (force, moment) in nu's order
 
 
 class BodyDynamics:
-    """``mass_matrix(q)`` and ``bias(q, qd)`` of a parameter set (see module docstring)."""
+    """``mass_matrix(q)`` and ``bias(q, nu)`` of a parameter set (see module docstring)."""
 
     def __init__(self, params):
         model = model_of(params)
@@ -53,8 +52,8 @@ class BodyDynamics:
         self._client.setGravity(0.0, 0.0, -GRAVITY)
         infos = [self._client.getJointInfo(self._robot, j) for j in range(self._client.getNumJoints(self._robot))]
         self.joint_names = tuple(i[1].decode() for i in infos if i[2] != p.JOINT_FIXED)
-        self.n_positions = len(self.joint_names) + (7 if self.floating else 0)
-        self.n_velocities = len(self.joint_names) + (6 if self.floating else 0)
+        self.n_positions = len(self.joint_names) + (FREE_BASE_POSITIONS if self.floating else 0)
+        self.n_velocities = len(self.joint_names) + (FREE_BASE_VELOCITIES if self.floating else 0)
 
     def _check(self, name: str, values, length: int) -> list[float]:
         if len(values) != length:  # PyBullet answers a wrong length with a bare SystemError
@@ -63,7 +62,7 @@ class BodyDynamics:
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         q = self._check("q", q, self.n_positions)
-        return np.array(self._client.calculateMassMatrix(self._robot, q[BASE_POSITIONS:] if self.floating else q))
+        return np.array(self._client.calculateMassMatrix(self._robot, q[FREE_BASE_POSITIONS:] if self.floating else q))
 
     def bias(self, q: np.ndarray, nu: np.ndarray) -> np.ndarray:
         """Generalised forces that hold the body at zero acceleration: gravity plus velocity terms."""
@@ -72,7 +71,7 @@ class BodyDynamics:
         if self.floating:
             q[3:7] = self._inverse_dynamics_quaternion(q[3:7])
         h = np.array(self._client.calculateInverseDynamics(self._robot, q, nu, [0.0] * len(nu)))
-        return h[BIAS_ORDER + list(range(6, len(h)))] if self.floating else h
+        return h[BIAS_ORDER + list(range(FREE_BASE_VELOCITIES, len(h)))] if self.floating else h
 
     def _inverse_dynamics_quaternion(self, quaternion) -> list[float]:
         """The quaternion that calculateInverseDynamics reads as ``quaternion``: it builds Rx Ry Rz from the

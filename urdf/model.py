@@ -27,6 +27,7 @@ Vec3 = tuple[float, float, float]
 MOUNTS = ("floating", "sagittal", "frontal")
 PLANAR_ROOT_JOINTS = ("root_x", "root_z", "root_pitch")
 QUARTER_TURN = 1.5707963267948966  # rad, the frontal mount's turn about z
+FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES = 7, 6  # a free base's position + quaternion (x, y, z, w); its 6 rates
 PITCH_AXIS: Vec3 = (0.0, -1.0, 0.0)  # a positive angle is counter-clockwise seen with +x right, +z up (3.1)
 
 

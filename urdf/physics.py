@@ -18,12 +18,12 @@ import numpy as np
 import pybullet as p
 
 from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import BodyParameters
 from bipeds.urdf.record import model_of
 
 CONTACT_DISTANCE = 1e-3  # m: a pad this close to the ground counts as touching
 CLEAR_HEIGHT = 1000.0  # m above the terrain: no contact pair survives there
-BASE_POSITIONS, BASE_VELOCITIES = 7, 6  # a free base's position + quaternion (x, y, z, w); linear + angular rate
 
 
 @dataclass(frozen=True)
@@ -143,7 +143,7 @@ class Body:
         if self.floating:
             self.client.resetBasePositionAndOrientation(self.id, [float(v) for v in q[:3]], [float(v) for v in q[3:7]])
             self.client.resetBaseVelocity(self.id, [float(v) for v in qd[:3]], [float(v) for v in qd[3:6]])
-            q, qd = q[BASE_POSITIONS:], qd[BASE_VELOCITIES:]
+            q, qd = q[FREE_BASE_POSITIONS:], qd[FREE_BASE_VELOCITIES:]
         for joint, position, velocity in zip(self.movable, q, qd):
             self.client.resetJointState(self.id, joint, float(position), float(velocity))
 
@@ -155,9 +155,9 @@ class Body:
         from a fresh environment's (seen on B2D7Link-Stairs at the third step).
         """
         if self.floating:
-            q = np.zeros(BASE_POSITIONS + len(self.movable))
+            q = np.zeros(FREE_BASE_POSITIONS + len(self.movable))
             q[2], q[6] = CLEAR_HEIGHT, 1.0
-            self.set_state(q, np.zeros(BASE_VELOCITIES + len(self.movable)))
+            self.set_state(q, np.zeros(FREE_BASE_VELOCITIES + len(self.movable)))
         else:
             q = np.zeros(len(self.movable))
             q[self.joint_names.index("root_z")] = CLEAR_HEIGHT
