@@ -8,10 +8,15 @@ from bipeds.baselines.monoped import MonopedReference
 def reference_policy(env):
     """The reference policy for a (possibly wrapped) bipeds environment:
     the monopeds' landing + LQR, a biped's virtual-leg (both feet) or
-    one-foot LQR for drop and balance, and the walking state machine for
-    walk, incline and stairs."""
+    one-foot LQR for drop and balance, the walking state machine for
+    walk, incline and stairs, and a spatial body's sagittal and frontal
+    LQRs with its 5.6.2 landing in both planes."""
     base = env.unwrapped
-    if not base.params.legs:
+    if base.body.floating:
+        from bipeds.baselines.spatial_balance import SpatialReference
+
+        design, make = "the sagittal and frontal LQRs on the pinned spatial model (5.11, 6.4)", SpatialReference.for_env
+    elif not base.params.legs:
         design, make = "the monoped's landing and pinned-foot LQR (5.6.2, 6.1)", MonopedReference.for_env
     elif base.task.reference == "walking":
         from bipeds.baselines.walking import WalkingReference

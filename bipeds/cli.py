@@ -90,9 +90,12 @@ def _list(args) -> str:
 def _gains(args) -> str:
     from bipeds.baselines import balance_gains
     from bipeds.urdf.bodies import RECORDS, body_parameters
+    from bipeds.urdf.parameters import BodyParameters
 
     if args.body not in RECORDS:
         raise ValueError(f"body must be one of {sorted(RECORDS)}, got {args.body!r}{nearest(args.body, RECORDS)}")
+    if not isinstance(body_parameters(args.body), BodyParameters):
+        return _spatial_gains(args)
     if RECORDS[args.body].lqr_weights is None:
         raise ValueError(f"body {args.body!r} has no balance design yet (its record gives no LQR weights)")
     gains = balance_gains(body_parameters(args.body), args.dt)
@@ -104,6 +107,33 @@ def _gains(args) -> str:
                       *(f"  {name:8s} " + " ".join(f"{v:10.4f}" for v in row)
                         for name, row in zip(gains.model.inputs, gains.K)),
                       "closed-loop eigenvalues: " + ", ".join(f"{z:.3f}" for z in gains.closed_loop_poles)])
+
+
+def _spatial_gains(args) -> str:
+    """A spatial body's sagittal and frontal LQR gains on its pinned model, at the env's control period."""
+    import gymnasium as gym
+
+    from bipeds.baselines import reference_policy
+    from bipeds.envs.registry import env_id
+
+    if args.dt is not None:
+        raise ValueError(f"--dt: a spatial body's gains are designed at its env's control period; leave --dt out "
+                         f"for {args.body!r}")
+    env = gym.make(env_id(args.body, "balance"))
+    try:
+        policy = reference_policy(env)
+    finally:
+        env.close()
+    poles = {plane: [[float(z.real), float(z.imag)] for z in values] for plane, values in policy.closed_loop_poles().items()}
+    if args.json:
+        return json.dumps({"body": args.body, "dt": policy.dt, "planes": policy.planes, "inputs": list(policy.torque_joint_names),
+                           "K": policy.K.tolist(), "closed_loop_eigenvalues": poles}, indent=2)
+    return "\n".join([f"{args.body}: {policy.planes} LQR gains on the pinned model (discrete, dt = {policy.dt:.6g} s), "
+                      f"u = u0 - K (z, z_d) over its {policy.model.null_space.shape[1]} coordinates z",
+                      *(f"  {name:24s} " + " ".join(f"{v:9.2f}" for v in row)
+                        for name, row in zip(policy.torque_joint_names, policy.K)),
+                      *(f"{plane} closed-loop eigenvalues: " + ", ".join(f"{complex(*z):.2f}" for z in values)
+                        for plane, values in poles.items())])
 
 
 def _eval(args) -> str:

@@ -27,6 +27,8 @@ from bipeds.urdf.physics import Body
 # the follow camera: its eye just above the ground under the body, so the ground is an edge the pads stand on,
 # looking up at a point CAMERA_HEIGHT above it from CAMERA_DISTANCE away (a 3 m body fills about half the frame)
 CAMERA_DISTANCE, CAMERA_HEIGHT, CAMERA_EYE_HEIGHT = 5.0, 1.4, 0.02  # m
+# a spatial body is seen obliquely from the front and from above, both legs and the ground's plane in view
+CAMERA_SPATIAL_YAW, CAMERA_SPATIAL_PITCH = 120.0, -20.0  # deg round from the planar side view, and downward
 CAMERA_PITCH = math.degrees(math.asin((CAMERA_HEIGHT - CAMERA_EYE_HEIGHT) / CAMERA_DISTANCE))  # deg, upward
 MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
 MAX_REWARD_WEIGHT = 1e6  # weights are normalised to sum to 1; this only keeps them finite
@@ -48,11 +50,12 @@ class ActionTypeError(ValueError, TypeError):
 
 
 class BipedEnv(gym.Env):
-    """A planar monoped or biped of Troy (1995) on PyBullet.
+    """A monoped or biped of Troy (1995) on PyBullet.
 
-    Every body moves in one plane: the sagittal x-z plane, or for a frontal
+    A planar body moves in one plane: the sagittal x-z plane, or for a frontal
     body (bf2d-3link) the world's y-z plane, whose y is then the model's x in
-    the observation and in ``info`` (``com``, ``pad_forces``).
+    the observation and in ``info`` (``com``, ``pad_forces``).  A spatial body
+    (m3d-*, b3d-*) moves freely in 3D on PyBullet's floating base.
 
     **Action** (``Box(-1, 1)``): one entry per actuated revolute joint (in
     ``torque_joint_names`` order, scaled by the body's ``torque_limits`` in
@@ -64,7 +67,11 @@ class BipedEnv(gym.Env):
     body link's pitch (rad, 0 = upright), the relative joint angles (rad) and
     extensions (m) — then their velocities ``qd``, then one 0/1 ground-contact
     flag per foot pad.  The thesis' absolute angles follow from ``q``
-    (``body.absolute_angles``) and are also in ``info["link_angles"]``.
+    (``body.absolute_angles``) and are also in ``info["link_angles"]``.  A
+    spatial body's ``q`` opens with its base (``base_x .. base_z``: the base
+    link's centre of mass, m; ``base_qx .. base_qw``: its orientation, a unit
+    quaternion), its ``qd`` with the base's world linear and angular velocity
+    (``base_vx .. base_wz``), then the joints.
 
     **Time**: physics steps of ``physics_dt`` seconds, ``frame_skip`` of them
     per control step (``dt = physics_dt * frame_skip``).
@@ -81,11 +88,16 @@ class BipedEnv(gym.Env):
     ``time``, ``com`` / ``com_velocity`` (x, z), ``link_angles`` /
     ``link_rates`` (thesis convention, ``link_names`` order), ``pad_forces``
     (ground force on each pad, (Fx, Fz) in N), ``pad_contact``, ``torques``
-    (N m applied), ``slope_deg``, ``mu``.
+    (N m applied), ``slope_deg``, ``mu``.  A spatial body's ``com``,
+    ``com_velocity``, ``pad_positions`` and ``pad_forces`` are world 3-vectors
+    (per pad), and ``body_rpy`` (the body link's roll, pitch and yaw from
+    upright, rad), ``yaw`` and ``lateral_drift`` (m of centre-of-mass travel
+    along y since the reset) are added; it falls when its body link tilts past
+    ``FALL_ANGLE`` in any direction.
 
     **Contact** (``contact_model``): ``"pybullet"`` (default), PyBullet's own
     contact made compliant at the pads; or ``"thesis"``, the thesis' anchored
-    spring-damper pads of 4.3 (:mod:`bipeds.envs.contact`).
+    spring-damper pads of 4.3 (:mod:`bipeds.envs.contact`), planar bodies only.
 
     Keyword arguments: ``mu`` and ``slope_deg`` (numbers or ``(low, high)``
     ranges, see :class:`~bipeds.envs.terrain.Terrain`), ``scenario`` and the
@@ -142,20 +154,23 @@ class BipedEnv(gym.Env):
         for link in self.body.pad_links:
             client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
         self.contact_model = contact_model
+        if contact_model == "thesis" and self.body.floating:
+            raise ValueError(f"contact_model='thesis': the thesis' pad model (4.3) is planar here, and {body} is a "
+                             "spatial body; use contact_model='pybullet'")
         self._pads = ThesisPads(client, self.body, self.terrain, self.ground, physics_dt) if contact_model == "thesis" else None
         self._saved = client.saveState()
 
         n_act = len(self.body.torque_joints) + len(self.body.servo_joints)
         self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
-        n = len(self.body.movable)
         self.observation_names = (
-            [f"q_{j}" for j in self.body.joint_names] + [f"qd_{j}" for j in self.body.joint_names]
+            [f"q_{j}" for j in self.body.position_names] + [f"qd_{j}" for j in self.body.velocity_names]
             + [f"contact_{pad}" for pad in self.body.pad_names]
         )
-        self.observation_space = spaces.Box(-np.inf, np.inf, (2 * n + len(self.body.pad_names),), np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (len(self.observation_names),), np.float32)
         self.torque_joint_names = self.body.torque_joint_names
         self._torques = np.zeros(len(self.body.torque_joints))
-        self._torso = self.body.link_index[self.params.segments[0].name]
+        self._torso = self.body.body_link
+        self._start_com = np.zeros(3)
         self._servo_forces = [EXTENSION_FORCE] * len(self.body.servo_joints)
         self._servo_gains = [1.0] * len(self.body.servo_joints)
         # bound once: BulletClient's attribute lookup costs more than these calls
@@ -217,6 +232,7 @@ class BipedEnv(gym.Env):
         self._balanced_steps = 0
         self._torques[:] = 0.0
         self._reading = self.body.read(self.ground, self._pads)
+        self._start_com = self._reading.com_3d.copy()
         state = posture.assess(self._reading, self.task.body_goal)
         self._count_balanced(state)
         self.task.start(self._reading)
@@ -238,7 +254,9 @@ class BipedEnv(gym.Env):
         for k in range(self.frame_skip):
             self._set_motors(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
             push = self.task.external_force(self.time + k * self.physics_dt)
-            if push:  # horizontal in the world, given in the body link's frame
+            if push and body.floating:  # horizontal, at the body link's centre of mass
+                self._push_spatial(push)
+            elif push:  # horizontal in the world, given in the body link's frame
                 pitch = float(self._reading.q[2])
                 self._client.applyExternalForce(body.id, self._torso, [push * math.cos(pitch), 0.0,
                                                 -push * math.sin(pitch)], [0.0, 0.0, 0.0], p.LINK_FRAME)
@@ -269,21 +287,33 @@ class BipedEnv(gym.Env):
             self.render()
         return observation, float(sum(weighted.values())), reason is not None, False, info
 
+    def _push_spatial(self, force: float) -> None:
+        direction = self.task.push_direction
+        if self._torso == -1:
+            point, _ = self._client.getBasePositionAndOrientation(self.body.id)
+        else:
+            point = self._client.getLinkState(self.body.id, self._torso)[0]
+        self._client.applyExternalForce(self.body.id, self._torso, [force * math.cos(direction),
+                                        force * math.sin(direction), 0.0], point, p.WORLD_FRAME)
+
     def render(self):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to make()")
             return None
         # follow the body along its plane's x at a fixed height above the ground under it (drops and hops
-        # stay in view); a frontal body (its x the world's y) is seen from behind
-        x = float(self._reading.com[0]) if self._reading is not None else 0.0
-        frontal = self.params.plane == "frontal"
+        # stay in view); a frontal body (its x the world's y) is seen from behind, a spatial one obliquely
+        # from the front and above (CAMERA_SPATIAL_YAW, CAMERA_SPATIAL_PITCH), following its centre of mass
+        com = self._reading.com_3d if self._reading is not None else np.zeros(3)
+        x = float(com[0])
+        frontal = self.params.plane == "frontal" if not self.body.floating else False
         height = CAMERA_HEIGHT + (0.0 if frontal else self.terrain.height(x))
-        target = [0.0, x, height] if frontal else [x, 0.0, height]
-        yaw = -90.0 if frontal else 0.0
-        view = self._client.computeViewMatrixFromYawPitchRoll(target, CAMERA_DISTANCE, yaw, CAMERA_PITCH, 0.0, 2)
+        target = [0.0, x, height] if frontal else [x, float(com[1]) if self.body.floating else 0.0, height]
+        yaw = -90.0 if frontal else (CAMERA_SPATIAL_YAW if self.body.floating else 0.0)
+        pitch = CAMERA_SPATIAL_PITCH if self.body.floating else CAMERA_PITCH
+        view = self._client.computeViewMatrixFromYawPitchRoll(target, CAMERA_DISTANCE, yaw, pitch, 0.0, 2)
         projection = self._client.computeProjectionMatrixFOV(60.0, self.width / self.height, 0.05, 50.0)
         if self.render_mode == "human":
-            self._client.resetDebugVisualizerCamera(CAMERA_DISTANCE, yaw, CAMERA_PITCH, target)
+            self._client.resetDebugVisualizerCamera(CAMERA_DISTANCE, yaw, pitch, target)
             return None
         _, _, rgba, _, _ = self._client.getCameraImage(self.width, self.height, view, projection,
                                                        renderer=p.ER_TINY_RENDERER)
@@ -330,4 +360,16 @@ class BipedEnv(gym.Env):
             pad_forces=reading.pad_forces, pad_contact=reading.pad_contact,
             torques=self._torques.copy(), slope_deg=self.terrain.slope_deg, mu=self.terrain.mu,
         )
+        if self.body.floating:
+            roll, pitch, yaw = body_rpy(reading.body_rotation)
+            info.update(com=reading.com_3d, com_velocity=reading.com_velocity_3d, pad_forces=reading.pad_forces_3d,
+                        pad_positions=reading.pad_positions_3d, body_rpy=np.array([roll, pitch, yaw]), yaw=yaw,
+                        lateral_drift=float(reading.com_3d[1] - self._start_com[1]))
         return info
+
+
+def body_rpy(rotation: np.ndarray) -> tuple[float, float, float]:
+    """Roll, pitch and yaw (rad; ``rotation`` = Rz(yaw) Ry(pitch) Rx(roll)) of the body link from upright."""
+    pitch = math.asin(max(-1.0, min(1.0, -float(rotation[2, 0]))))
+    return (math.atan2(float(rotation[2, 1]), float(rotation[2, 2])), pitch,
+            math.atan2(float(rotation[1, 0]), float(rotation[0, 0])))

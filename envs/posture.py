@@ -9,12 +9,19 @@ within ``CG_TOLERANCE`` horizontally of the support (the contacting pads'
 span, 3.3.1), and the centre of mass and body link nearly at rest.  A body
 falls when a link other than a pad touches the ground or the body link tips
 past ``FALL_ANGLE``.
+
+A spatial body is judged the same way in 3D: its body link's tilt is the angle
+between its upright axis and the vertical (in any direction), the support is the
+convex hull of the contacting pads on the ground plane (a segment for two point
+feet), and the speeds are of the 3D centre-of-mass velocity and angular velocity.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from bipeds.urdf.physics import Reading
 
@@ -46,8 +53,10 @@ class Posture:
 
 
 def assess(reading: Reading, body_goal: float = math.pi / 2) -> Posture:
-    """The posture of ``reading`` (see the module docstring); ``body_goal`` is the body link's
+    """The posture of ``reading`` (see the module docstring); ``body_goal`` is a planar body link's
     balanced angle (upright, or a tilted one-leg equilibrium: bf2d-3link, eq 5.26)."""
+    if not len(reading.link_angles):
+        return _assess_spatial(reading)
     contact = reading.pad_contact.tolist()
     xs = [x for (x, _), c in zip(reading.pad_positions.tolist(), contact) if c]
     if not xs:  # in the air: the support is where the pads are
@@ -63,3 +72,59 @@ def assess(reading: Reading, body_goal: float = math.pi / 2) -> Posture:
         reason = None
     return Posture(upright, max(min(xs) - x, 0.0, x - max(xs)), math.hypot(vx, vz),
                    abs(float(reading.link_rates[0])), any(contact), reason)
+
+
+def tilt(body_rotation: np.ndarray) -> float:
+    """Angle (rad) between the body link's upright axis and the vertical."""
+    return math.acos(max(-1.0, min(1.0, float(body_rotation[2, 2]))))
+
+
+def _assess_spatial(reading: Reading) -> Posture:
+    contact = reading.pad_contact
+    points = reading.pad_positions_3d[contact if contact.any() else slice(None), :2]
+    upright = tilt(reading.body_rotation)
+    if reading.touching_links:
+        reason = f"fall: {reading.touching_links[0]} touched the ground"
+    elif upright > FALL_ANGLE:
+        reason = "fall: body tipped past the fall angle"
+    else:
+        reason = None
+    return Posture(upright, outside_support(reading.com_3d[:2], points),
+                   float(np.linalg.norm(reading.com_velocity_3d)), float(np.linalg.norm(reading.body_rate)),
+                   bool(contact.any()), reason)
+
+
+def outside_support(point: np.ndarray, pads: np.ndarray) -> float:
+    """How far (m) ``point`` lies outside the convex hull of ``pads`` on the ground plane (0 inside)."""
+    hull = _convex_hull(pads)
+    if len(hull) == 1:
+        return float(np.linalg.norm(point - hull[0]))
+    inside = len(hull) > 2
+    nearest = math.inf
+    for a, b in zip(hull, np.roll(hull, -1, axis=0)):
+        edge, offset = b - a, point - a
+        if inside and edge[0] * offset[1] - edge[1] * offset[0] < 0.0:  # right of a counter-clockwise edge
+            inside = False
+        along = min(max(float(offset @ edge) / max(float(edge @ edge), 1e-18), 0.0), 1.0)
+        nearest = min(nearest, float(np.linalg.norm(offset - along * edge)))
+    return 0.0 if inside else nearest
+
+
+def _convex_hull(points: np.ndarray) -> np.ndarray:
+    """The convex hull of a few 2D points, counter-clockwise (Andrew's monotone chain); one or two
+    points where they are all one point or on one line."""
+    order = sorted(set(map(tuple, np.round(points, 9).tolist())))
+    if len(order) <= 2:
+        return np.array(order)
+
+    def half(sequence):
+        chain = []
+        for p in sequence:
+            while len(chain) >= 2 and ((chain[-1][0] - chain[-2][0]) * (p[1] - chain[-2][1])
+                                       - (chain[-1][1] - chain[-2][1]) * (p[0] - chain[-2][0])) <= 0.0:
+                chain.pop()
+            chain.append(p)
+        return chain[:-1]
+
+    hull = half(order) + half(order[::-1])
+    return np.array(hull if len(hull) > 2 else [order[0], order[-1]])

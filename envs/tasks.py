@@ -22,6 +22,14 @@ step; success and falling are defined once, in :mod:`bipeds.envs.posture`.
   Table 6.14's offsets and rates.
 * ``incline`` (6.1): ``drop`` onto a slope (``slope_deg`` defaults to 5);
   the bipeds' incline is a walk (:mod:`bipeds.envs.walking`).
+
+A spatial body drops and balances the same way in 3D: its random poses perturb
+the base's roll, pitch and yaw as well as the joints, a drop adds ``vy_range``
+(m/s, default -1 .. 1) to its launch, a balance's push is horizontal in the
+direction ``push_direction_deg`` (a number or a range, 0 = +x, 90 = +y; default:
+any direction), and it balances on all its feet.  b3d-3link's ``"thesis"`` drop
+is Table 6.22's and its ``"twisted"`` drop Table 6.23's, whose frontal twist
+(theta_1, rad) ``twist`` replaces.
 """
 
 from __future__ import annotations
@@ -34,7 +42,9 @@ from bipeds.checks import checked_choice, checked_number, checked_range
 from bipeds.envs import posture
 from bipeds.envs.rewards import tolerance
 from bipeds.urdf.bodies import RECORDS, record
-from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS
+from bipeds.urdf.dh import BASE_ROWS, rotation_of
+from bipeds.urdf.model import FREE_BASE_VELOCITIES
+from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS, BodyParameters
 from bipeds.urdf.poses import free_leg_pose, level_extensions
 
 REWARD_WEIGHTS = {"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15}
@@ -109,6 +119,7 @@ class Task:
         self.reset_noise_scale = checked_number("reset_noise_scale", reset_noise_scale, 0.0, 0.5)
         self.push_force = 0.0
         self.push_window = (math.inf, math.inf)
+        self.push_direction = 0.0  # rad from +x toward +y: a spatial body's push (a planar one's is signed)
 
     def external_force(self, t: float) -> float:
         """Horizontal force (N) on the body link's centre of mass at time ``t``."""
@@ -118,12 +129,22 @@ class Task:
     def initial_state(self, body, terrain, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
         raise NotImplementedError
 
+    def _perturbed_pose(self, body, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """A floating body upright with every joint and the base's roll, pitch and yaw perturbed by up to
+        ``reset_noise_scale`` (rad), at rest."""
+        noise = self.reset_noise_scale
+        rotation = rotation_of(rng.uniform(-noise, noise, 3))
+        joints = {name: rng.uniform(-noise, noise) for name, revolute in zip(body.joint_names, body.revolute_mask)
+                  if revolute}
+        q = body.pose_vector((0.0, 0.0, 3.0), rotation, joints)
+        return q, np.zeros(len(body.velocity_names))
+
     @staticmethod
     def _place(body, terrain, q: np.ndarray, qd: np.ndarray, clearance: float) -> tuple[np.ndarray, np.ndarray]:
         """Shift ``q`` vertically so the lowest pad is ``clearance`` above the ground."""
         body.set_state(q, qd)
         q = q.copy()
-        q[1] += clearance - body.pad_clearances(terrain.height).min()
+        q[2 if body.floating else 1] += clearance - body.pad_clearances(terrain.height).min()
         return q, qd
 
     @staticmethod
@@ -147,23 +168,37 @@ class Drop(Task):
     name = "drop"
     scenarios = ("random", "thesis", "still")
 
+    scenarios = ("random", "thesis", "still", "twisted")
+
     @classmethod
     def named_scenarios(cls, body) -> tuple[str, ...]:
-        return ("thesis", "still") if body.drop else ()
+        return ("thesis", "still") * bool(body.drop) + ("twisted",) * bool(body.twisted_drop)
 
     def bind(self, params) -> None:
-        if self.scenario != "random" and record(params.key).drop is None:
+        body = record(params.key)
+        if self.scenario == "twisted" and body.twisted_drop is None:
+            raise ValueError(f"scenario 'twisted' starts from the thesis' twisted drop (Table 6.23), which only "
+                             f"{sorted(k for k, r in RECORDS.items() if r.twisted_drop)} have; use 'random'")
+        if self.scenario != "random" and body.drop is None:
             raise ValueError(f"scenario {self.scenario!r} starts from the thesis' drop of the body, and the thesis "
                              f"gives none for {params.key}; use 'random'")
+        if self.twist is not None and self.scenario != "twisted":
+            raise ValueError(f"twist sets the frontal twist of scenario 'twisted'; scenario is {self.scenario!r}")
+        self._spatial_keywords(params, vy_range=self.vy_range)
+        self.vy_range = self.vy_range or (-1.0, 1.0)
 
     def __init__(self, scenario: str = "random", drop_height=(0.05, 0.5), vx_range=(-1.0, 1.0),
-                 vz_range=(-1.0, 2.0), reset_noise_scale: float = 0.1):
+                 vz_range=(-1.0, 2.0), reset_noise_scale: float = 0.1, vy_range=None, twist=None):
         super().__init__(scenario, reset_noise_scale)
         self.drop_height = checked_range("drop_height", drop_height, 0.0, 3.0)
         self.vx_range = checked_range("vx_range", vx_range, -3.0, 3.0)
         self.vz_range = checked_range("vz_range", vz_range, -5.0, 6.0)
+        self.vy_range = None if vy_range is None else checked_range("vy_range", vy_range, -3.0, 3.0)
+        self.twist = None if twist is None else checked_number("twist", twist, -1.0, 1.0)
 
     def initial_state(self, body, terrain, rng):
+        if body.floating:
+            return self._spatial_state(body, terrain, rng)
         thesis = record(body.params.key).drop
         if self.scenario == "random":
             q = body.joint_vector(0.0, 3.0, {}, extensions=level_extensions(body.params))
@@ -178,6 +213,31 @@ class Drop(Task):
         if self.scenario == "thesis":
             qd[0], qd[1] = thesis.xd, thesis.zd
         return q, qd
+
+
+    def _spatial_state(self, body, terrain, rng):
+        if self.scenario == "random":
+            q, qd = self._perturbed_pose(body, rng)
+            qd[:3] = rng.uniform(*self.vx_range), rng.uniform(*self.vy_range), rng.uniform(*self.vz_range)
+            return self._place(body, terrain, q, qd, rng.uniform(*self.drop_height))
+        thesis = record(body.params.key).twisted_drop if self.scenario == "twisted" else record(body.params.key).drop
+        base = dict(thesis.base)
+        if self.twist is not None:
+            base["base_theta_1"] = self.twist
+        if self.scenario == "still":
+            base["base_z"] += STILL_DROP_RAISE
+        frame = body.params.frames(base)[body.params.rows[BASE_ROWS - 1].frame]
+        position = frame[:3, 3] + (0.0, 0.0, terrain.height(float(frame[0, 3])))
+        q = body.pose_vector(position, frame[:3, :3] @ body.params.rest_rotation.T, thesis.joints)
+        return q, np.zeros(len(body.velocity_names))
+
+    @staticmethod
+    def _spatial_keywords(params, **given) -> None:
+        """Refuse a spatial body's keywords (given not ``None``) on a planar body."""
+        if isinstance(params, BodyParameters):
+            for name, value in given.items():
+                if value is not None:
+                    raise ValueError(f"{name} is a spatial body's keyword; {params.key} moves in one plane")
 
 
 class Incline(Drop):
@@ -221,13 +281,24 @@ class Balance(Task):
         return ("still", "thesis") if body.balance_case else ("still",)
 
     def __init__(self, scenario: str = "random", push_impulse=(0.1, 0.4), push_time=(1.0, 2.0),
-                 reset_noise_scale: float = 0.01, support: str | None = None):
+                 reset_noise_scale: float = 0.01, support: str | None = None, push_direction_deg=None):
         super().__init__(scenario, reset_noise_scale)
         self.push_impulse = checked_range("push_impulse", push_impulse, 0.0, 20.0)
         self.push_time = checked_range("push_time", push_time, 0.0, self.duration)
         self.support = None if support is None else checked_choice("support", support, ("double", "single"))
+        self.push_direction_deg = (None if push_direction_deg is None
+                                   else checked_range("push_direction_deg", push_direction_deg, -360.0, 360.0))
 
     def bind(self, params) -> None:
+        if not isinstance(params, BodyParameters):
+            if self.support == "single":
+                raise ValueError(f"support: {params.key} balances on both feet here; leave support unset or 'double'")
+            if self.scenario == "thesis":
+                raise ValueError(f"scenario 'thesis': the thesis gives no balancing test case for {params.key}; "
+                                 "use 'random' or 'still'")
+            self.support = "double"
+            return
+        Drop._spatial_keywords(params, push_direction_deg=self.push_direction_deg)
         if not params.legs:
             if self.support is not None:
                 raise ValueError(f"support: {params.key} is a monoped (one foot); leave support unset")
@@ -243,7 +314,28 @@ class Balance(Task):
                              f"{sorted(k for k, r in RECORDS.items() if r.balance_case)}, not {params.key}; "
                              "use 'random' or 'still'")
 
+    def _push(self, rng) -> None:
+        """Draw this episode's push (``"random"``) or none."""
+        if self.scenario != "random":
+            self.push_force, self.push_window, self.push_direction = 0.0, (math.inf, math.inf), 0.0
+            return
+        impulse = rng.uniform(*self.push_impulse)
+        start = rng.uniform(*self.push_time)
+        self.push_force, self.push_window = impulse / PUSH_DURATION, (start, start + PUSH_DURATION)
+        if self.push_direction_deg is None:
+            self.push_direction = rng.uniform(0.0, 2.0 * math.pi)
+        else:
+            self.push_direction = math.radians(rng.uniform(*self.push_direction_deg))
+
     def initial_state(self, body, terrain, rng):
+        if body.floating:
+            q, qd = self._perturbed_pose(body, rng) if self.scenario == "random" else (
+                body.pose_vector((0.0, 0.0, 3.0), np.eye(3)), np.zeros(len(body.velocity_names)))
+            if self.scenario == "random":
+                noise = self.reset_noise_scale
+                qd[FREE_BASE_VELOCITIES:][body.revolute_mask] += rng.uniform(-noise, noise, int(body.revolute_mask.sum()))
+            self._push(rng)
+            return self._stand(body, terrain, q, qd)
         if self.support == "double":
             angles, extensions = {}, level_extensions(body.params)
         else:

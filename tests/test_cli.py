@@ -248,3 +248,10 @@ def test_report_progress_stays_quiet_off_a_terminal_and_workers_give_the_same_ce
     one, two = evaluate_cells(cells, 1, "cells"), evaluate_cells(cells, 2, "cells")
     assert json.dumps(one, sort_keys=True) == json.dumps(two, sort_keys=True)
     assert "cells" not in capfd.readouterr().err
+
+
+def test_gains_of_a_spatial_body_print_both_planes():
+    out = run_cli("gains", "b3d-5link", "--json")
+    data = json.loads(out.stdout)
+    assert data["planes"] == "sagittal and frontal" and len(data["K"]) == 6
+    assert all(z[0] < 0 for plane in data["closed_loop_eigenvalues"].values() for z in plane)

@@ -38,6 +38,9 @@ class Trajectory:
     com: list = field(default_factory=list)
     q: list = field(default_factory=list)  # the joint vector (observation order)
     frames: list = field(default_factory=list)
+    body_rpy: list = field(default_factory=list)  # a spatial body's roll, pitch, yaw
+    pad_positions: list = field(default_factory=list)  # a spatial body's pad centres (world, m)
+    joint_angles: list = field(default_factory=list)  # the actuated joints' angles (filled by the plots)
 
 
 @dataclass
@@ -63,11 +66,21 @@ class EpisodeMetrics:
     gait: dict | None = None  # walk-type tasks: step count, length, frequency, phase fractions (envs.gait)
 
 
+def posture_error(info: dict) -> float:
+    """The body link's angle (rad) from upright: a planar body's from its absolute angle, a spatial one's
+    tilt in any direction."""
+    if "body_rpy" in info:
+        roll, pitch, _ = info["body_rpy"]
+        return float(math.acos(max(-1.0, min(1.0, math.cos(roll) * math.cos(pitch)))))
+    return float(abs(info["link_angles"][0] - math.pi / 2))
+
+
 def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_every: int = 0):
     """Run ``policy`` on ``env`` for one seeded episode; returns (metrics, trajectory)."""
     base = env.unwrapped
-    torque_columns = [base.body.joint_names.index(j) for j in base.torque_joint_names]
-    n = len(base.body.joint_names)
+    names = list(base.observation_names)
+    rate_columns = [names.index(f"qd_{j}") for j in base.torque_joint_names]
+    n = len(base.body.position_names)
     obs, info = env.reset(seed=seed)
     if hasattr(policy, "reset"):
         policy.reset()
@@ -86,7 +99,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
             last_walk = info
         total += reward
         length += 1
-        rates = np.asarray(obs[n:2 * n], dtype=float)[torque_columns]
+        rates = np.asarray(obs, dtype=float)[rate_columns]
         energy += float(np.sum(np.abs(info["torques"] * rates))) * base.dt
         peak = max(peak, float(np.max(np.abs(info["torques"]))) if len(info["torques"]) else 0.0)
         if info["balanced"]:
@@ -101,6 +114,9 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
             trajectory.pad_forces.append(np.array(info["pad_forces"]))
             trajectory.com.append(np.array(info["com"]))
             trajectory.q.append(np.asarray(obs[:n], dtype=float))
+            if "body_rpy" in info:
+                trajectory.body_rpy.append(np.array(info["body_rpy"]))
+                trajectory.pad_positions.append(np.array(info["pad_positions"]))
             if frame_every and (length - 1) % frame_every == 0:
                 trajectory.frames.append(env.render())
     duration = length * base.dt
@@ -110,7 +126,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
         seed=int(seed), is_success=bool(info["is_success"]) and not terminated, fell=bool(terminated),
         termination_reason=info.get("termination_reason"), length=length, duration=duration,
         time_to_balance=balanced_since if info["is_success"] else None,
-        final_posture_error=float(abs(info["link_angles"][0] - math.pi / 2)),
+        final_posture_error=posture_error(info),
         distance=distance, mean_speed=distance / duration if duration else 0.0,
         speed_error=abs(float(last_walk["speed_error"])) if last_walk else None,
         walking_speed=float(last_walk["speed"]) if last_walk else None,

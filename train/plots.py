@@ -45,6 +45,53 @@ def response_plot(trajectory, link_names, joint_names, pad_names, title: str, pa
     return path
 
 
+def spatial_response_plot(trajectory, joint_names, pad_names, title: str, path: Path) -> Path:
+    """A spatial body's response: the body link's roll, pitch and yaw, the joint angles and torques, and
+    the vertical ground reaction on each pad."""
+    t = np.asarray(trajectory.time)
+    fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
+    panels = [(np.asarray(trajectory.body_rpy), ("roll", "pitch", "yaw"), "body link [rad]"),
+              (np.asarray(trajectory.joint_angles), joint_names, "joint angle [rad]"),
+              (np.asarray(trajectory.torques), joint_names, "joint torque [N m]"),
+              (np.asarray(trajectory.pad_forces)[:, :, 2], pad_names, "vertical ground reaction [N]")]
+    for ax, (data, names, label) in zip(axes, panels):
+        for k, name in enumerate(names):
+            ax.plot(t, data[:, k], label=name)
+        ax.set_ylabel(label)
+        ax.legend(loc="upper right", fontsize=7, ncol=2)
+        ax.grid(alpha=0.3)
+    axes[3].set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def ground_trace(trajectory, pad_names, title: str, path: Path) -> Path:
+    """The x-y path of the centre of mass and of each pad over the episode, seen from above (Fig 6.56)."""
+    com = np.asarray(trajectory.com)
+    pads = np.asarray(trajectory.pad_positions)
+    fig, ax = plt.subplots(figsize=(6, 5))
+    ax.plot(com[:, 0], com[:, 1], "k-", label="centre of mass")
+    ax.plot(com[-1, 0], com[-1, 1], "ko")
+    for k, pad in enumerate(pad_names):
+        ax.plot(pads[:, k, 0], pads[:, k, 1], "-", lw=0.8, label=pad)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="best", fontsize=7)
+    ax.grid(alpha=0.3)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
 def image_strip(frames, times, path: Path, count: int = 6, span: float = 0.4) -> Path:
     """``count`` evenly spaced frames from the first ``span`` of the episode (where landings
     happen), side by side with the time under each: an image sequence figure."""
@@ -89,9 +136,17 @@ def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str
     try:
         base = env.unwrapped
         metrics, trajectory = run_episode(env, policy_factory(env), seed, record=True, frame_every=frame_every)
+        if base.body.floating:
+            columns = [base.observation_names.index(f"q_{j}") for j in base.torque_joint_names]
+            trajectory.joint_angles = [q[columns] for q in trajectory.q]
+            response = spatial_response_plot(trajectory, base.torque_joint_names, base.body.pad_names, title,
+                                             out / f"{prefix}-response.png")
+            ground_trace(trajectory, base.body.pad_names, title, out / f"{prefix}-trace.png")
+        else:
+            response = response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
+                                     title, out / f"{prefix}-response.png")
         paths = (
-            response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names, title,
-                          out / f"{prefix}-response.png"),
+            response,
             image_strip(trajectory.frames, trajectory.time[::frame_every], out / f"{prefix}-strip.png"),
             gif(trajectory.frames, out / f"{prefix}.gif", fps=1.0 / (base.dt * frame_every)),
         )

@@ -26,6 +26,7 @@ from bipeds.train.gait_report import gait_section
 from bipeds.train.parallel import run_jobs
 from bipeds.train.plots import episode_media
 from bipeds.urdf.bodies import body_parameters, record
+from bipeds.urdf.parameters import BodyParameters
 
 # the bipeds' other task settings the report also runs (default first: balance on both feet, walking
 # uphill at 5 deg, stairs down)
@@ -69,6 +70,11 @@ WALK_SWEEPS = {
 def is_walk(body: str, task: str) -> bool:
     """Whether ``task`` on ``body`` is a walk (a biped's incline is one; a monoped's is a drop)."""
     return task_class(body, task).walks
+
+
+def is_spatial(body: str) -> bool:
+    """Whether ``body`` is a spatial body (a D-H table on a free base)."""
+    return not isinstance(body_parameters(body), BodyParameters)
 
 
 def named_scenarios(body: str, task: str) -> tuple[str, ...]:
@@ -116,13 +122,31 @@ def design_gains(params):
     return one_foot_gains(params) if params.legs else balance_gains(params)
 
 
+def spatial_design_lines(body: str) -> list[str]:
+    """A spatial body's sagittal and frontal LQR gains on its pinned model, and their closed-loop poles."""
+    import gymnasium as gym
+
+    env = gym.make(env_id(body, "balance"))
+    try:
+        policy = reference_policy(env)
+    finally:
+        env.close()
+    lines = [f"### {body}", "", f"planes controlled: {policy.planes}; inputs: {', '.join(policy.torque_joint_names)}; "
+             f"pinned model: {policy.model.null_space.shape[1]} coordinates", ""]
+    for name, poles in policy.closed_loop_poles().items():
+        lines += [f"{name} closed-loop poles [1/s]: {np.array2string(poles, precision=2, max_line_width=120)}", ""]
+    return lines
+
+
 def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
     stem = eid.split("/")[1]
     metrics, (plot, strip, animation) = episode_media(
         eid, reference_policy, seed, out, stem, f"{eid} ({scenario}, seed {seed}): reference policy",
         {"scenario": scenario}, FRAME_EVERY)
+    trace = out / f"{stem}-trace.png"
     return {"plot": plot.name, "strip": strip.name, "gif": animation.name, "scenario": scenario,
-            "success": metrics.is_success, "time_to_balance": metrics.time_to_balance}
+            "success": metrics.is_success, "time_to_balance": metrics.time_to_balance,
+            "trace": trace.name if trace.exists() else None}
 
 
 def sweep_speed(result: dict, key: str) -> str:
@@ -152,6 +176,8 @@ def _sweep_cells(seed: int) -> list[tuple[str, str, str, object, tuple]]:
         for body, tasks in BODY_TASKS.items():
             if task not in tasks or is_walk(body, task) != (title in WALK_SWEEPS):
                 continue  # a biped's incline is a walk: it has its own slope sweep
+            if not callable(extra) and extra.get("contact_model") == "thesis" and is_spatial(body):
+                continue  # the thesis' pads are planar here
             for value in values:
                 kwargs = {**(extra(value) if callable(extra) else extra),
                           key: (value, value) if key.endswith("_range") else value}
@@ -180,6 +206,8 @@ def _ground_cells(seed: int, episodes: int) -> list[tuple[str, str, tuple]]:
     its thesis scenario."""
     out = []
     for body, task in JOBS:
+        if is_spatial(body):
+            continue  # the thesis' pads are planar here
         eid = env_id(body, task)
         named = ("thesis",) if "thesis" in named_scenarios(body, task) else ()
         for scenario in ("random", *named):
@@ -282,9 +310,14 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
         "|---|---|---|---|---|---|---|---|---|", *rows, "",
         "## Balance gains (continuous LQR, thesis 5.2.1 with the Q and R of 6.1, 6.2)", "",
         "Bipeds: the one-foot model (left foot pinned, right leg lifted as in `balance` with "
-        "`support=\"single\"`); on both feet they use their matching monoped's design on the virtual leg.", "",
+        "`support=\"single\"`); on both feet they use their matching monoped's design on the virtual leg.  "
+        "Spatial bodies: the sagittal and frontal LQRs on the model pinned at every pad "
+        "(bipeds.baselines.spatial_balance), sampled at the control period.", "",
     ]
     for body in BODY_TASKS:
+        if is_spatial(body):
+            lines += spatial_design_lines(body)
+            continue
         gains = design_gains(body_parameters(body))
         lines += [f"### {body}", "", f"states: {', '.join(gains.model.states)}; inputs: {', '.join(gains.model.inputs)}",
                   "", "```", np.array2string(gains.K, precision=4, suppress_small=True, max_line_width=120), "```",
@@ -297,6 +330,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
             ttb = "" if m["time_to_balance"] is None else f", balanced from t = {m['time_to_balance']:.2f} s"
             lines += [f"### `{eid}` — {m['scenario']} scenario ({outcome}{ttb})", "",
                       f"![{eid} image sequence]({m['strip']})", "", f"![{eid} response]({m['plot']})", "",
+                      *([f"![{eid} ground trace]({m['trace']})", ""] if m.get("trace") else []),
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
     if media:
         lines += [] if quick else gait_section(out, seed)

@@ -5,7 +5,7 @@
     <inertial>
       <origin xyz="0 0 0"/>
       <mass value="0.5"/>
-      <inertia ixx="0.00166666667" ixy="0" ixz="0" iyy="0.000225" iyz="0" izz="0.00166666667"/>
+      <inertia ixx="0.00166666667" ixy="0" ixz="0" iyy="0.00333333333" iyz="0" izz="0.00166666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="1.57079633 1.57079633 0"/>
@@ -34,7 +34,7 @@
     <inertial>
       <origin xyz="1 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.000675" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="0.5"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="0.5"/>
     </inertial>
     <visual>
       <origin xyz="1 0 0" rpy="0 1.57079633 0"/>
@@ -129,7 +129,7 @@
     <inertial>
       <origin xyz="0 0 0.05"/>
       <mass value="0.2"/>
-      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="0.0015" iyz="0" izz="9e-05"/>
+      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="0.0015" iyz="0" izz="0.000193333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
@@ -142,7 +142,7 @@
     <child link="right_foot"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <dynamics damping="0.5" friction="0"/>
+    <dynamics damping="0.05" friction="0"/>
   </joint>
   <link name="left_hip_frame">
     <inertial>
@@ -220,7 +220,7 @@
     <inertial>
       <origin xyz="0 0 0.05"/>
       <mass value="0.2"/>
-      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="0.0015" iyz="0" izz="9e-05"/>
+      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="0.0015" iyz="0" izz="0.000193333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
@@ -233,7 +233,7 @@
     <child link="left_foot"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <dynamics damping="0.5" friction="0"/>
+    <dynamics damping="0.05" friction="0"/>
   </joint>
   <link name="left_shoulder_frame">
     <inertial>

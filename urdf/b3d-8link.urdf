@@ -5,7 +5,7 @@
     <inertial>
       <origin xyz="0 0 0"/>
       <mass value="0.5"/>
-      <inertia ixx="0.00166666667" ixy="0" ixz="0" iyy="0.000225" iyz="0" izz="0.00166666667"/>
+      <inertia ixx="0.00166666667" ixy="0" ixz="0" iyy="0.00333333333" iyz="0" izz="0.00166666667"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="1.57079633 1.57079633 0"/>
@@ -21,7 +21,7 @@
     <inertial>
       <origin xyz="1 0 0"/>
       <mass value="1.5"/>
-      <inertia ixx="0.000675" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="0.5"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="0.5"/>
     </inertial>
     <visual>
       <origin xyz="1 0 0" rpy="0 1.57079633 0"/>
@@ -103,7 +103,7 @@
     <inertial>
       <origin xyz="0 -0.05 0"/>
       <mass value="0.2"/>
-      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="9e-05" iyz="0" izz="0.0015"/>
+      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="0.000193333333" iyz="0" izz="0.0015"/>
     </inertial>
     <visual>
       <origin xyz="0 -0.05 0" rpy="1.57079633 1.57079633 0"/>
@@ -181,7 +181,7 @@
     <inertial>
       <origin xyz="0 -0.05 0"/>
       <mass value="0.2"/>
-      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="9e-05" iyz="0" izz="0.0015"/>
+      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="0.000193333333" iyz="0" izz="0.0015"/>
     </inertial>
     <visual>
       <origin xyz="0 -0.05 0" rpy="1.57079633 1.57079633 0"/>

@@ -23,15 +23,25 @@ products of the table's transforms.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from bipeds.checks import checked_mapping
 from bipeds.urdf.model import BodyModel, Inertial, Joint, Link, Shape
 from bipeds.urdf.parameters import (ANKLE_MARGIN, BODY_COLOUR, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_MASS, EXTENSION_RANGE,
-                                     FOOT_DROP, FOOT_HEEL, PAD_COLOUR, PAD_RADIUS, ROD_RADIUS, SIDE_COLOURS)
+                                     FOOT_DROP, FOOT_HEEL, HIP_HALF_WIDTH, LINK_LENGTH_RANGE, LINK_MASS_RANGE, PAD_COLOUR, PAD_RADIUS,
+                                     ROD_RADIUS, SIDE_COLOURS)
 
 BASE_ROWS = 6  # rows 1-3 translate the base, rows 4-6 turn it
+FOOT_WIDTH = 0.1  # m, a spatial foot's width (the four-pad feet's pads lie at its edges)
+PELVIS_DEPTH = 0.2  # m, the pelvis' depth and height across the hip line
+BODY_SECTION = 2 * HIP_HALF_WIDTH  # m, the torso's width and depth: as wide as the hips
+# (width, depth) across the links that are blocks, not thin rods, for their inertia about their length: a rod's
+# axial inertia turned by a damped joint (the passive frontal ankles, a pelvis pitching on its hips and waist)
+# is unstable at 1/240 s, and a rod torso on a point foot spins about its length under the hips' reactions
+SECTIONS = {"foot": (FOOT_WIDTH, FOOT_DROP), "pelvis": (PELVIS_DEPTH, PELVIS_DEPTH),
+            "body": (BODY_SECTION, BODY_SECTION)}
 UP, FORWARD = (0.0, 0.0, 1.0), (1.0, 0.0, 0.0)
 
 
@@ -134,6 +144,42 @@ class SpatialBody:
         return out
 
     @property
+    def changeable(self) -> tuple[str, ...]:
+        """The links whose mass a user may change: every rod of the table."""
+        return tuple(self.links)
+
+    @property
+    def changeable_lengths(self) -> tuple[str, ...]:
+        """The links whose length a user may change: the rods between D-H frames and the torso; a foot's
+        length is where its pads sit, so it keeps its table's."""
+        return tuple(name for name, spec in self.links.items() if spec.role != "foot")
+
+    def with_changes(self, masses=None, lengths=None) -> "SpatialBody":
+        """A copy with some link masses / lengths (mappings of link names to kg / m) replaced, each checked
+        against ``LINK_MASS_RANGE`` / ``LINK_LENGTH_RANGE``: a rod between two frames is lengthened by
+        scaling the ``a`` and ``d`` of the row that spans it."""
+        links, rows = dict(self.links), list(self.rows)
+        for name, value in checked_mapping("link_masses", masses, self.changeable, *LINK_MASS_RANGE, what="link").items():
+            links[name] = replace(links[name], mass=value)
+        for name, value in checked_mapping("link_lengths", lengths, self.changeable_lengths, *LINK_LENGTH_RANGE,
+                                           what="link").items():
+            if links[name].direction is None:
+                k = self._spanning_row(name)
+                scale = value / links[name].length
+                rows[k] = replace(rows[k], a=rows[k].a * scale, d=rows[k].d * scale)
+            links[name] = replace(links[name], length=value)
+        return replace(self, rows=tuple(rows), links=links)
+
+    def _spanning_row(self, name: str) -> int:
+        """The 0-based row whose ``a`` / ``d`` carry link ``name`` from its frame to its distal one."""
+        index = {row.frame: k for k, row in enumerate(self.rows)}
+        children: dict[str, list[str]] = {}
+        for i in range(BASE_ROWS + 1, len(self.rows) + 1):
+            children.setdefault(self.rows[self.parent_row(i) - 1].frame, []).append(self.rows[i - 1].frame)
+        return next(index[child] for child in self._distal(name, children)
+                    if abs(self.rows[index[child]].a) + abs(self.rows[index[child]].d) > 1e-12)
+
+    @property
     def rest_rotation(self) -> np.ndarray:
         """World rotation of the base frame (frame 6) when the base's rotations theta_1-theta_3 are zero:
         the identity for Tables 4.2-4.8, a turn for Tables 4.9-4.10 (their frame 6 has x up); a body
@@ -206,7 +252,9 @@ class SpatialBody:
         if spec is None:  # a frame between two joints at one point, or a link's end
             return Link(name, None, joint=joint, role="frame", side=_side(name))
         u, start, length = self._rod(name, zero, children)
-        inertial = rod_inertial(spec.mass, u, start, length)
+        section = SECTIONS.get(spec.role)
+        axial = None if section is None else spec.mass * (section[0] ** 2 + section[1] ** 2) / 12.0
+        inertial = rod_inertial(spec.mass, u, start, length, axial)
         colour = BODY_COLOUR if spec.role in ("body", "pelvis") else SIDE_COLOURS[spec.side]
         visuals = (rod_shape(u, start, start + length, DRAW_RADIUS, colour, f"{name}_colour"),)
         end = start + length - self._collision_margin(name, children)
@@ -277,10 +325,11 @@ def rotation_of(rpy) -> np.ndarray:
                      [-sp, cp * sr, cp * cr]])
 
 
-def rod_inertial(mass: float, u: np.ndarray, start: float, length: float) -> Inertial:
-    """A uniform rod of ``length`` along unit ``u`` from ``start``: m l^2 / 12 across it, the axial
-    inertia of a ``ROD_RADIUS`` cylinder along it."""
-    across, axial = mass * length**2 / 12.0, 0.5 * mass * ROD_RADIUS**2
+def rod_inertial(mass: float, u: np.ndarray, start: float, length: float, axial: float | None = None) -> Inertial:
+    """A uniform rod of ``length`` along unit ``u`` from ``start``: m l^2 / 12 across it, and along it
+    ``axial`` (default: a ``ROD_RADIUS`` cylinder's)."""
+    across = mass * length**2 / 12.0
+    axial = 0.5 * mass * ROD_RADIUS**2 if axial is None else axial
     I = across * (np.eye(3) - np.outer(u, u)) + axial * np.outer(u, u)
     com = tuple((start + length / 2.0) * u)
     return Inertial(mass, com, (I[0, 0], I[0, 1], I[0, 2], I[1, 1], I[1, 2], I[2, 2]))
@@ -297,7 +346,7 @@ def rod_shape(u: np.ndarray, start: float, end: float, radius: float, rgba: str 
     return Shape("cylinder", (radius, end - start), tuple(mid * z), rpy_of(R) or (0.0, 0.0, 0.0), rgba, material)
 
 
-def foot_pads(side: str, foot: str, length: float, corners: bool = False, half_width: float = 0.05) -> tuple:
+def foot_pads(side: str, foot: str, length: float, corners: bool = False, half_width: float = FOOT_WIDTH / 2) -> tuple:
     """Heel and toe pads (``corners``: four, inner and outer edge) under ``foot``: the sole
     ``FOOT_DROP`` below the ankle, the heel ``FOOT_HEEL`` behind it (the planar feet's choices)."""
     prefix = f"{side}_" if side else ""

@@ -5,7 +5,7 @@
     <inertial>
       <origin xyz="0 0 1"/>
       <mass value="2"/>
-      <inertia ixx="0.666666667" ixy="0" ixz="0" iyy="0.666666667" iyz="0" izz="0.0009"/>
+      <inertia ixx="0.666666667" ixy="0" ixz="0" iyy="0.666666667" iyz="0" izz="0.0133333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 1" rpy="0 0 0"/>

@@ -5,7 +5,7 @@
     <inertial>
       <origin xyz="0 0 1"/>
       <mass value="2"/>
-      <inertia ixx="0.666666667" ixy="0" ixz="0" iyy="0.666666667" iyz="0" izz="0.0009"/>
+      <inertia ixx="0.666666667" ixy="0" ixz="0" iyy="0.666666667" iyz="0" izz="0.0133333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 1" rpy="0 0 0"/>
@@ -80,7 +80,7 @@
     <inertial>
       <origin xyz="0 -0.05 0"/>
       <mass value="0.2"/>
-      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="9e-05" iyz="0" izz="0.0015"/>
+      <inertia ixx="0.0015" ixy="0" ixz="0" iyy="0.000193333333" iyz="0" izz="0.0015"/>
     </inertial>
     <visual>
       <origin xyz="0 -0.05 0" rpy="1.57079633 1.57079633 0"/>

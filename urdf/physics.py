@@ -12,12 +12,13 @@ floating one on PyBullet's free base.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pybullet as p
 
-from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.kinematics import PlanarKinematics, TreeKinematics
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import BodyParameters
 from bipeds.urdf.record import model_of
@@ -37,6 +38,8 @@ class Reading:
     ``pad_forces`` are those projected onto the body's plane, (x, z) with the plane's own x (the
     world's y for a frontal body; a floating body's sagittal x-z); ``link_angles`` / ``link_rates``
     are a planar body's thesis absolute angles (``Body.link_names`` order), empty for a floating one.
+    ``body_rotation`` turns the body link's upright orientation (:attr:`Body.upright`) into its
+    orientation now; ``body_rate`` is its angular velocity.
     """
 
     q: np.ndarray
@@ -53,6 +56,8 @@ class Reading:
     com_velocity_3d: np.ndarray
     pad_positions_3d: np.ndarray
     pad_forces_3d: np.ndarray
+    body_rotation: np.ndarray  # 3x3, the body link's orientation relative to upright (world axes)
+    body_rate: np.ndarray  # the body link's angular velocity, rad/s (world axes)
 
 
 class Body:
@@ -96,6 +101,17 @@ class Body:
         self.total_mass = float(self._masses.sum())
         self._mass_fractions = self._masses / self.total_mass
         self._read_links = self._mass_links + self.pad_links
+        # the body link (role "body": the torso) and its world orientation when the body stands upright
+        self.body_link_name = next(link.name for link in self.model.links if link.role == "body")
+        self.body_link = self.link_index[self.body_link_name]
+        self._body_row = None if self.body_link == -1 else self._read_links.index(self.body_link)
+        self.upright = self._upright_rotation()
+        self.position_names = (("base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw")
+                               if self.floating else ()) + self.joint_names
+        self.velocity_names = (("base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz")
+                               if self.floating else ()) + self.joint_names
+        base = self.model.links[0].inertial
+        self._base_com = np.array(base.com if self.floating and base is not None else (0.0, 0.0, 0.0))
         self._planar_readings(params)
         # bound once: the client's attribute lookup costs more than the calls
         cid = client._client
@@ -128,7 +144,27 @@ class Body:
         self._angle_map[:, ~self.revolute_mask] = 0.0
         self.kinematics = PlanarKinematics(params, self.joint_names)
 
+    def _upright_rotation(self) -> np.ndarray:
+        """The body link's world orientation with every joint at zero and a floating base turned by its
+        table's rest rotation (:attr:`~bipeds.urdf.dh.SpatialBody.rest_rotation`): the body upright."""
+        base = np.eye(4)
+        if self.floating:
+            base[:3, :3] = self.params.rest_rotation
+        return TreeKinematics(self.model).frames({}, base)[self.body_link_name][:3, :3]
+
     # -- configuration -------------------------------------------------------
+    def pose_vector(self, position, rotation: np.ndarray, joints: dict[str, float] | None = None) -> np.ndarray:
+        """A floating body's ``q``: its base link's frame at world ``position`` (the torso's foot, or the
+        pelvis), the body link turned from upright by ``rotation`` (3x3, world axes), joints by name
+        (zero when left out)."""
+        base = rotation @ self.params.rest_rotation
+        q = np.zeros(FREE_BASE_POSITIONS + len(self.movable))
+        q[:3] = np.asarray(position, float) + base @ self._base_com
+        q[3:7] = quaternion_of(base)
+        for name, value in (joints or {}).items():
+            q[FREE_BASE_POSITIONS + self.joint_names.index(name)] = value
+        return q
+
     def absolute_angles(self, q: np.ndarray) -> np.ndarray:
         """Thesis absolute link angles (rad) from a planar body's joint vector ``q``."""
         return self._angle_offset + self._angle_map @ q
@@ -188,6 +224,11 @@ class Body:
             qd = np.concatenate([linear, angular, qd])
             if self._base_massive:
                 centres, velocities = [position, *centres], [linear, *velocities]
+        if self._body_row is None:
+            body_orientation, body_rate = orientation, angular
+        else:
+            body_orientation, body_rate = links[self._body_row][1], links[self._body_row][7]
+        body_rotation = np.array(p.getMatrixFromQuaternion(body_orientation)).reshape(3, 3) @ self.upright.T
         com = self._mass_fractions @ np.array(centres)
         com_velocity = self._mass_fractions @ np.array(velocities)
         pads = np.array([links[k][0] for k in range(n, len(links))])
@@ -222,4 +263,22 @@ class Body:
             pad_contact=contact,
             touching_links=tuple(touching),
             com_3d=com, com_velocity_3d=com_velocity, pad_positions_3d=pads, pad_forces_3d=forces,
+            body_rotation=body_rotation, body_rate=np.array(body_rate),
         )
+
+
+def quaternion_of(R: np.ndarray) -> np.ndarray:
+    """The unit quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
+    trace = R[0, 0] + R[1, 1] + R[2, 2]
+    if trace > 0.0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, s / 4.0]
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * math.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        q = [0.0] * 4
+        q[i], q[j], q[k] = s / 4.0, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
+        q[3] = (R[k, j] - R[j, k]) / s
+    q = np.array(q)
+    return q / np.linalg.norm(q)

@@ -21,6 +21,7 @@ from bipeds.urdf.planar import planar_model
 MONOPED_TASKS = {"drop": "Drop", "balance": "Balance", "incline": "Incline"}
 SAGITTAL_BIPED_TASKS = {"drop": "Drop", "balance": "Balance", "walk": "Walk", "incline": "InclineWalk",
                         "stairs": "StairsWalk"}
+SPATIAL_TASKS = {"drop": "Drop", "balance": "Balance"}
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,17 @@ class InitialCondition:
     zd: float
     angles: dict = field(default_factory=dict)
     rates: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class SpatialDrop:
+    """A thesis drop of a spatial body (Tables 6.22, 6.23): the D-H table's base variables (translations
+    x, y, z of the base frame in m, rotations theta_1-theta_3 in rad) and joint angles (rad) by joint
+    name, at rest."""
+
+    source: str
+    base: dict
+    joints: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -88,7 +100,8 @@ class BodyRecord:
     tasks: dict = field(default_factory=dict)
     variants: dict = field(default_factory=dict)
     task_variants: dict = field(default_factory=dict)
-    drop: InitialCondition | None = None
+    drop: InitialCondition | SpatialDrop | None = None
+    twisted_drop: SpatialDrop | None = None  # a spatial body's drop with a frontal twist (Table 6.23)
     balance_case: BalanceCase | None = None
     lqr_weights: LqrWeights | None = None
     matching_monoped: str | None = None

@@ -8,12 +8,16 @@ axis are not tabled: ``HIP_HALF_WIDTH`` (the frontal bf2d-3link's).  Leg 1 hangs
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
 from bipeds.urdf.parameters import HIP_HALF_WIDTH, PAD_RADIUS
-from bipeds.urdf.record import BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord, SpatialDrop
 
 LEG = 0.5  # L_3, L_5, m (Table 6.21)
 LINKS = {"torso": SpatialLink(2.0, 2.0, "body", direction=UP),
          "left_leg": SpatialLink(0.5, LEG, "leg", "left"), "right_leg": SpatialLink(0.5, LEG, "leg", "right")}
 EXTENSIONS = ("left_leg_end", "right_leg_end")
+# Tables 6.22 and 6.23: the hip 1 m up, the body pitched 0.1 rad forward, both hips at 0.2 rad; test case (b)
+# adds a 0.22 rad twist in the frontal plane (theta_1, a roll)
+DROP = {"base_x": 0.0, "base_y": 0.0, "base_z": 1.0, "base_theta_1": 0.0, "base_theta_2": 0.1, "base_theta_3": 0.0}
+HIPS = {"left_hip": 0.2, "right_hip": 0.2}
 PADS = tuple((f"{side}_foot_pad", f"{side}_extension", (0.0, 0.0, PAD_RADIUS)) for side in ("left", "right"))
 
 RECORD = BodyRecord(
@@ -30,4 +34,7 @@ RECORD = BodyRecord(
         extensions=EXTENSIONS,
         pads=PADS,
     ),
+    tasks=SPATIAL_TASKS,
+    drop=SpatialDrop("Table 6.22", DROP, HIPS),
+    twisted_drop=SpatialDrop("Table 6.23", {**DROP, "base_theta_1": 0.22}, HIPS),
 )

@@ -5,7 +5,7 @@ from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.bodies.b3d_3link import EXTENSIONS, LEG, LINKS, PADS
 from bipeds.urdf.dh import SpatialBody
 from bipeds.urdf.parameters import HIP_HALF_WIDTH
-from bipeds.urdf.record import BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
 
 RECORD = BodyRecord(
     parameters=SpatialBody(
@@ -23,4 +23,5 @@ RECORD = BodyRecord(
         extensions=EXTENSIONS,
         pads=PADS,
     ),
+    tasks=SPATIAL_TASKS,
 )

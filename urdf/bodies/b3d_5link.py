@@ -4,7 +4,7 @@
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
 from bipeds.urdf.parameters import HIP_HALF_WIDTH, PAD_RADIUS
-from bipeds.urdf.record import BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
 
 THIGH, SHANK = 0.5, 0.5  # L_3 = L_6, L_4 = L_7, m
 
@@ -29,4 +29,5 @@ RECORD = BodyRecord(
         pads=tuple((f"{side}_foot_pad", f"{side}_shank_end", (0.0, 0.0, PAD_RADIUS)) for side in ("left", "right")),
         damping=0.1,
     ),
+    tasks=SPATIAL_TASKS,
 )

@@ -10,7 +10,7 @@ Table 4.9 translates the base in y, x, z and makes the hip the base and branchin
 from bipeds.urdf.bodies._spatial import HIP_BASE, row
 from bipeds.urdf.dh import FORWARD, UP, SpatialBody, SpatialLink, foot_pads
 from bipeds.urdf.parameters import FOOT_HEEL, HIP_HALF_WIDTH
-from bipeds.urdf.record import BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
 
 THIGH, SHANK, FOOT = 0.5, 0.5, 0.3  # L_3 = L_6, L_4 = L_7, m
 LATERAL = (0.0, 1.0, 0.0)
@@ -46,4 +46,5 @@ RECORD = BodyRecord(
         pads=(*foot_pads("left", "left_foot", FOOT), *foot_pads("right", "right_foot", FOOT)),
         damping=0.1,
     ),
+    tasks=SPATIAL_TASKS,
 )

@@ -10,9 +10,9 @@ from bipeds.urdf.bodies._spatial import HIP_BASE, row
 from bipeds.urdf.bodies.b3d_8link import FOOT, SHANK, THIGH, links
 from bipeds.urdf.dh import SpatialBody, foot_pads
 from bipeds.urdf.parameters import HIP_HALF_WIDTH
-from bipeds.urdf.record import BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
 
-FRONTAL_ANKLE = (10.0, 0.5)  # N m/rad, N m s/rad
+FRONTAL_ANKLE = (10.0, 0.05)  # N m/rad, N m s/rad: damping ratio 0.57 on the free foot
 
 
 def leg(side: str, lateral: float) -> tuple:
@@ -41,4 +41,5 @@ RECORD = BodyRecord(
         passive=PASSIVE,
         damping=0.1,
     ),
+    tasks=SPATIAL_TASKS,
 )

@@ -1,0 +1,222 @@
+"""The spatial bodies' reference policy: sagittal and frontal LQRs acting independently (5.11, 6.4).
+
+On the ground the body is balanced about its upright pose standing on all its
+pads by state feedback on the pinned model of :mod:`bipeds.urdf.pinned`: one
+steady-state LQR (5.2.1, ``control.dlqr`` at the control period) for the
+sagittal part of the model and one for the frontal part, each computed from
+that part's own linearisation, never copied.  A body with no frontal-plane
+joint (b3d-3link) has no frontal controller: its frontal motion is left to
+the ground, as in 6.4.1, where the thesis' sagittal LQR alone balances the
+symmetric drop (Table 6.22) and the twisted one (Table 6.23) while a larger
+twist, its projected centre of mass outside the feet, falls.  Modes neither
+input can reach (a point foot's yaw) are left out of the design.
+
+The state is read from the observation relative to the stance: the feet's
+centre on the ground and, for a biped, the heading of the line between its
+feet (a monoped's own yaw), so that the pinned model's equilibrium stands
+wherever the feet landed.
+
+In flight the joints are servoed to the touchdown pose of the 5.6.2 foot
+placement in both planes (:mod:`bipeds.baselines.spatial_landing`).
+
+Weights (the thesis prints none for a spatial body): an error is weighed by the
+energy it stands for, ``x' Q x = a_d' M a_d + BANDWIDTH^2 a' M a`` with ``M`` the
+plane's mass matrix (so a light link's error does not call for the gain of a
+heavy one's), and a joint's torque ``u`` by the energy of the motion it drives,
+``u^2 / (I EFFORT_BANDWIDTH^2)``, ``I`` the inertia the joint drives in the free
+body (``1 / (M^-1)_jj``): a light link is not driven faster than the control
+period allows.
+"""
+
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+import scipy.linalg
+
+from bipeds.baselines.spatial_landing import FlightServo
+from bipeds.urdf.parameters import GRAVITY
+from bipeds.urdf.pinned import PinnedBody, PlaneModel, pinned_model, quaternion_matrix, rotation_vector
+
+BANDWIDTH = 5.0  # rad/s: errors weighed as the energy of motion at this frequency
+EFFORT_BANDWIDTH = 20.0  # rad/s: a torque weighed as the energy of the motion it drives at this frequency
+CONTROLLABLE_TOLERANCE = 1e-8  # relative size below which a Krylov direction counts as unreached
+TORQUE_SMOOTHING = 0.5  # weight of each new torque against the last one sent (the planar monopeds' low-pass)
+# the most torque the LQR asks of any joint, in body weights x leg length (the planar monopeds' cap): at a
+# touchdown far from the stance its full torques flung the light leg, whose foot carried no load yet
+BALANCE_TORQUE_CAP = 4.0
+AIRBORNE_TIME = 0.15  # s without pad contact before the body counts as airborne again (as the planar monopeds)
+
+
+def controllable_subspace(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """An orthonormal basis of the states the inputs reach: the controllability staircase, each new
+    Krylov direction orthogonalised against the last before its rank is judged (powers of ``A`` alone
+    lose the slow directions to rounding)."""
+    scale = max(float(np.linalg.norm(A)), float(np.linalg.norm(B)), 1.0)
+    V = scipy.linalg.orth(B, rcond=CONTROLLABLE_TOLERANCE)
+    while V.shape[1] < A.shape[0]:
+        W = A @ V
+        W -= V @ (V.T @ W)
+        sigma = np.linalg.svd(W, compute_uv=False)
+        if not len(sigma) or sigma[0] <= CONTROLLABLE_TOLERANCE * scale:
+            break
+        V = np.hstack([V, scipy.linalg.orth(W, rcond=CONTROLLABLE_TOLERANCE * scale / sigma[0])])
+    return V
+
+
+def plane_gains(plane: PlaneModel, inertias: np.ndarray, dt: float) -> np.ndarray:
+    """The gain ``K`` on the plane's state (a, a_d) of the LQR on its controllable part; a mode the
+    inputs cannot reach must not grow (else ``ValueError``)."""
+    n = plane.A.shape[0]
+    if n == 0 or plane.B.shape[1] == 0:
+        return np.zeros((plane.inputs.shape[1], n))
+    reached = controllable_subspace(plane.A, plane.B)
+    missed = scipy.linalg.null_space(reached.T)
+    if missed.shape[1]:
+        growth = np.linalg.eigvals(missed.T @ plane.A @ missed).real.max()
+        if growth > 1e-6:
+            raise ValueError(f"the pinned model has a mode no input reaches that grows at {growth:.3g} /s")
+    discrete = control.c2d(control.ss(reached.T @ plane.A @ reached, reached.T @ plane.B, np.eye(reached.shape[1]),
+                                      0), dt)
+    k = n // 2
+    metric = np.block([[BANDWIDTH**2 * plane.mass, np.zeros((k, k))], [np.zeros((k, k)), plane.mass]])
+    Q = reached.T @ metric @ reached
+    R = plane.inputs.T @ np.diag(1.0 / (inertias * EFFORT_BANDWIDTH**2)) @ plane.inputs
+    K, _, _ = control.dlqr(np.asarray(discrete.A), np.asarray(discrete.B), (Q + Q.T) / 2, (R + R.T) / 2)
+    return np.asarray(K) @ reached.T
+
+
+class SpatialReference:
+    """``predict(obs) -> (action, state)`` in the shape of a stable-baselines3 policy (see module docstring)."""
+
+    def __init__(self, params, observation_names, torque_joint_names, torque_limits, dt: float):
+        self.params = params
+        self.torque_joint_names = tuple(torque_joint_names)
+        self.limits = np.asarray(torque_limits, dtype=float)
+        self.body = PinnedBody(params, self.torque_joint_names)
+        self.model = pinned_model(params, self.torque_joint_names)
+        names = list(observation_names)
+        self._n_q = sum(n.startswith("q_") for n in names)
+        self._n_qd = sum(n.startswith("qd_") for n in names)
+        self._n_servo = len([j for j in self.body.model.joints if j.role == "extension"])
+        self.biped = bool(any(link.side for link in self.body.model.pads))
+        self._left = np.array([link.side == "left" for link in self.body.model.pads])
+        frontal = any(j.role.startswith("frontal") for j in self.body.model.joints if not j.passive)
+        planes = [self.model.sagittal] + ([self.model.frontal] if frontal else [])
+        self.planes = "sagittal and frontal" if frontal else "sagittal"
+        # u = u0 - K (z, z_d), the planes' gains mapped back onto the reduced coordinates and the joints
+        m = self.model.null_space.shape[1]
+        self.K = np.zeros((len(self.torque_joint_names), 2 * m))
+        inertias = self.body.joint_inertias(self.model.q0)
+        self._gains = {}
+        for name, plane in zip(("sagittal", "frontal"), planes):
+            gains = self._gains[name] = plane_gains(plane, inertias, dt)
+            k = plane.basis.shape[1]
+            self.K += plane.inputs @ gains @ np.block([[plane.basis.T, np.zeros((k, m))],
+                                                       [np.zeros((k, m)), plane.basis.T]])
+        self._q0 = self.model.q0
+        self._pads0 = self.body.pads(self._q0)
+        self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
+        self.flight = FlightServo(self.body, self._q0, self.torque_joint_names, self.limits, dt)
+        # each ankle and the pads of the foot it turns: the pinned model's ankle torque assumes a flat foot
+        spec = {j.name: j for j in self.body.model.joints}
+        pads = [link.name for link in self.body.model.pads]
+        self._ankles = [(row, np.array([k for k, pad in enumerate(pads) if pad.startswith(spec[name].name.split("ankle")[0])]))
+                        for row, name in enumerate(self.torque_joint_names) if spec[name].role == "ankle"]
+        self._balance_cap = BALANCE_TORQUE_CAP * self.body.kinematics.total_mass * GRAVITY * self.flight.leg_length
+        self.dt = dt
+        self._sent = None  # per environment, the torques last sent (NaN at an episode's start or in flight)
+        self._airborne = None  # per environment, control steps since a pad last touched
+
+    def closed_loop_poles(self) -> dict[str, np.ndarray]:
+        """Each controlled plane's closed-loop poles, as continuous equivalents ln(z) / dt."""
+        out = {}
+        for name, plane in (("sagittal", self.model.sagittal), ("frontal", self.model.frontal))[:len(self._gains)]:
+            discrete = control.c2d(control.ss(plane.A, plane.B, np.eye(len(plane.A)), 0), self.dt)
+            z = np.linalg.eigvals(np.asarray(discrete.A) - np.asarray(discrete.B) @ self._gains[name])
+            out[name] = np.log(z.astype(complex)) / self.dt
+        return out
+
+    @classmethod
+    def for_env(cls, env) -> "SpatialReference":
+        env = env.unwrapped
+        return cls(env.params, env.observation_names, env.torque_joint_names, env.body.torque_limits, env.dt)
+
+    def reset(self) -> None:
+        """Forget the contact and torque history kept between ``predict`` calls."""
+        self._sent = None
+        self._airborne = None
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        observation = np.asarray(observation, dtype=float)
+        batch = observation.reshape(-1, observation.shape[-1])
+        if self._sent is None or len(self._sent) != len(batch):
+            self._sent = np.full((len(batch), len(self.torque_joint_names)), np.nan)
+            self._airborne = np.full(len(batch), self._airborne_steps)  # airborne from the first step on
+        if episode_start is not None:
+            starting = np.asarray(episode_start, dtype=bool).reshape(-1)
+            self._sent[starting], self._airborne[starting] = np.nan, self._airborne_steps
+        actions = np.empty((len(batch), len(self.torque_joint_names) + self._n_servo), np.float32)
+        for k, obs in enumerate(batch):
+            self._airborne[k] = 0 if self.split(obs)[2].any() else self._airborne[k] + 1
+            actions[k] = self._act(obs, self._sent[k], landed=self._airborne[k] < self._airborne_steps)
+        return (actions if observation.ndim == 2 else actions[0]), state
+
+    # -- control laws ------------------------------------------------------------------
+    def split(self, obs: np.ndarray):
+        q, qd = obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd]
+        return q, qd, obs[self._n_q + self._n_qd:] > 0.5
+
+    def stance_state(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """(z, z_d): the reduced coordinates of the pinned model, relative to the stance (module docstring)."""
+        pads = self.body.pads(q)
+        centre = pads[:, :2].mean(axis=0) - self._pads0[:, :2].mean(axis=0)
+        if self.biped:
+            across = pads[self._left].mean(axis=0) - pads[~self._left].mean(axis=0)
+            heading = math.atan2(-across[0], across[1])
+        else:
+            R = quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T
+            heading = math.atan2(R[1, 0], R[0, 0])
+        c, s = math.cos(heading), math.sin(heading)
+        turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])  # undo the stance's heading
+        local = q.copy()
+        local[:3] = turn @ (q[:3] - (*centre, 0.0))
+        local[3:7] = _quaternion(turn @ quaternion_matrix(q[3:7]))
+        delta = self.body.displacement(self._q0, local)
+        nu = self.body.velocity(q, qd)
+        N = self.model.null_space
+        return np.concatenate([N.T @ delta, N.T @ nu])
+
+    def balance_torques(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The LQR's torques, scaled down (their direction kept) to at most ``BALANCE_TORQUE_CAP`` body
+        weights x leg length on any joint."""
+        u = self.model.u0 - self.K @ self.stance_state(q, qd)
+        return u * min(1.0, self._balance_cap / max(float(np.abs(u).max(initial=0.0)), 1e-9))
+
+    def _act(self, obs: np.ndarray, sent: np.ndarray, landed: bool) -> np.ndarray:
+        """``sent``: this environment's last balance torques, updated in place."""
+        q, qd, contact = self.split(obs)
+        if landed:
+            torques = self.balance_torques(q, qd)
+            if not np.isnan(sent).any():
+                torques = TORQUE_SMOOTHING * torques + (1.0 - TORQUE_SMOOTHING) * sent
+            sent[:] = torques
+            rocking = [row for row, pads in self._ankles if not contact[pads].all()]
+            if rocking:  # a foot on part of its sole: its ankle keeps it level, as in flight
+                torques = torques.copy()
+                torques[rocking] = self.flight.torques(q, qd)[rocking]
+        else:
+            torques = self.flight.torques(q, qd)
+            sent[:] = np.nan
+        scaled = torques / self.limits
+        action = np.zeros(len(self.torque_joint_names) + self._n_servo)
+        action[: len(scaled)] = scaled / max(1.0, float(np.abs(scaled).max(initial=0.0)))  # keep u's direction
+        return action
+
+
+def _quaternion(R):
+    from bipeds.urdf.physics import quaternion_of
+
+    return quaternion_of(R)

@@ -1,0 +1,155 @@
+"""The spatial bodies' environments (3D readings, pushes, falls) and their reference policy."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import bipeds.envs  # noqa: F401  (registers the ids)
+from bipeds.baselines import reference_policy
+from bipeds.envs.posture import outside_support, tilt
+from bipeds.train.evaluate import run_episode
+from bipeds.urdf.bodies import RECORDS
+from bipeds.urdf.pinned import PinnedBody, pinned_model
+
+SPATIAL = ["M3D2Link", "M3D3Link", "M3D4Link", "B3D3Link", "B3D3Link10DOF", "B3D5Link", "B3D7Link", "B3D8Link",
+           "B3D8Link17DOF", "B3D10Link"]
+
+
+def test_the_observation_names_the_free_base_then_the_joints():
+    env = gym.make("bipeds/B3D5Link-Balance-v0")
+    names = env.unwrapped.observation_names
+    assert names[:7] == ["q_base_x", "q_base_y", "q_base_z", "q_base_qx", "q_base_qy", "q_base_qz", "q_base_qw"]
+    obs, info = env.reset(seed=0)
+    assert len(names) == env.observation_space.shape[0] == 7 + 6 + 2 * 6 + 2
+    assert abs(np.linalg.norm(obs[3:7]) - 1.0) < 1e-5
+    assert set(info) >= {"body_rpy", "yaw", "lateral_drift", "pad_forces", "pad_positions"}
+    assert info["pad_forces"].shape == (2, 3)
+    env.close()
+
+
+def test_standing_pads_carry_the_weight_in_3d():
+    env = gym.make("bipeds/B3D8Link17DOF-Balance-v0", scenario="still")
+    policy = reference_policy(env)
+    obs, info = env.reset(seed=0)
+    for _ in range(120):
+        obs, _, terminated, _, info = env.step(policy.predict(obs)[0])
+        assert not terminated
+    weight = env.unwrapped.body.total_mass * 9.81
+    assert info["pad_forces"].shape == (8, 3)
+    assert abs(info["pad_forces"][:, 2].sum() - weight) < 0.05 * weight
+    env.close()
+
+
+@pytest.mark.parametrize("direction, axis, sign", [(0.0, 0, 1.0), (90.0, 1, 1.0), (180.0, 0, -1.0), (270.0, 1, -1.0)])
+def test_a_push_goes_the_way_push_direction_deg_says(direction, axis, sign):
+    env = gym.make("bipeds/B3D7Link-Balance-v0", scenario="random", reset_noise_scale=0.0, push_impulse=2.0,
+                   push_time=0.0, push_direction_deg=direction)
+    env.reset(seed=0)
+    for _ in range(12):  # the 0.1 s push
+        _, _, _, _, info = env.step(np.zeros(env.action_space.shape))
+    velocity = info["com_velocity"]
+    assert sign * velocity[axis] > 0.3 and abs(velocity[1 - axis]) < 0.1 * abs(velocity[axis])
+    env.close()
+
+
+def test_spatial_keywords_are_refused_on_planar_bodies():
+    with pytest.raises(ValueError, match="push_direction_deg"):
+        gym.make("bipeds/B2D5Link-Balance-v0", push_direction_deg=90.0)
+    with pytest.raises(ValueError, match="vy_range"):
+        gym.make("bipeds/M2D2Link-Drop-v0", vy_range=(0.0, 1.0))
+    with pytest.raises(ValueError, match="twisted"):
+        gym.make("bipeds/B3D5Link-Drop-v0", scenario="twisted")
+
+
+def test_the_thesis_pad_model_is_refused_with_a_reason():
+    with pytest.raises(ValueError, match="contact_model='thesis'.*spatial"):
+        gym.make("bipeds/B3D5Link-Drop-v0", contact_model="thesis")
+
+
+def test_link_masses_and_lengths_reshape_a_spatial_body():
+    base = gym.make("bipeds/B3D5Link-Balance-v0").unwrapped
+    changed = gym.make("bipeds/B3D5Link-Balance-v0", link_masses={"torso": 3.0},
+                       link_lengths={"left_shank": 0.7, "right_shank": 0.7}).unwrapped
+    assert changed.body.total_mass == pytest.approx(base.body.total_mass + 1.0)
+    _, info = base.reset(seed=0)
+    _, longer = changed.reset(seed=0)
+    legs = info["com"][2] - info["pad_positions"][:, 2].mean()
+    assert longer["com"][2] - longer["pad_positions"][:, 2].mean() > legs + 0.1
+    with pytest.raises(ValueError, match="link_lengths.*left_foot"):
+        gym.make("bipeds/B3D7Link-Balance-v0", link_lengths={"left_foot": 0.4})
+
+
+def test_support_and_tilt_geometry():
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    assert outside_support(np.array([0.5, 0.5]), square) == 0.0
+    assert outside_support(np.array([1.5, 0.5]), square) == pytest.approx(0.5)
+    two_feet = np.array([[0.0, -0.1], [0.0, 0.1]])
+    assert outside_support(np.array([0.03, 0.0]), two_feet) == pytest.approx(0.03)
+    assert outside_support(np.array([0.0, 0.3]), two_feet) == pytest.approx(0.2)
+    c, s = math.cos(0.4), math.sin(0.4)
+    assert tilt(np.array([[1, 0, 0], [0, c, -s], [0, s, c]])) == pytest.approx(0.4)
+
+
+def test_a_body_tipped_sideways_has_fallen():
+    env = gym.make("bipeds/B3D5Link-Balance-v0", scenario="still")
+    env.reset(seed=0)
+    for _ in range(600):
+        _, _, terminated, _, info = env.step(np.zeros(env.action_space.shape))
+        if terminated:
+            break
+    assert terminated and info["termination_reason"].startswith("fall")
+    env.close()
+
+
+@pytest.mark.parametrize("body", ["b3d-3link", "b3d-5link", "b3d-8link-17dof", "m3d-3link"])
+def test_the_pinned_model_agrees_with_pybullets_inverse_dynamics(body):
+    params = RECORDS[body].parameters
+    joints = tuple(j.name for j in params.model().body_joints if j.torque_limit > 0 and not j.passive
+                   and j.role != "extension")
+    model = pinned_model(params, joints)
+    assert model.gravity_residual < 1e-6
+    mirror = PinnedBody(params, joints).mirror(model.q0)
+    P = model.null_space.T @ mirror @ model.null_space
+    assert np.abs(P @ model.mass - model.mass @ P).max() < 1e-9  # the planes separate
+    assert np.abs(P @ model.stiffness - model.stiffness @ P).max() < 1e-4
+
+
+@pytest.mark.parametrize("env_id", [f"bipeds/{b}-Balance-v0" for b in SPATIAL])
+def test_every_spatial_body_stands_under_its_reference(env_id):
+    env = gym.make(env_id, scenario="still")
+    metrics, _ = run_episode(env, reference_policy(env), seed=0)
+    env.close()
+    assert metrics.is_success
+
+
+def test_b3d_7link_balances_pushes_from_any_direction():
+    env = gym.make("bipeds/B3D7Link-Balance-v0")
+    policy = reference_policy(env)
+    outcomes = [run_episode(env, policy, seed)[0].is_success for seed in range(4)]
+    env.close()
+    assert all(outcomes)
+
+
+def test_b3d_3link_has_no_frontal_controller():
+    env = gym.make("bipeds/B3D3Link-Balance-v0")
+    assert reference_policy(env).planes == "sagittal"
+    assert reference_policy(gym.make("bipeds/B3D5Link-Balance-v0")).planes == "sagittal and frontal"
+
+
+@pytest.mark.xfail(strict=True, reason="known limit: the Table 6.22 / 6.23 drops land 2.9 m/s fast on point feet and "
+                   "the sagittal LQR on the pinned model lets the body jackknife, its feet leaving the ground (issue 20)")
+@pytest.mark.parametrize("scenario", ["thesis", "twisted"])
+def test_b3d_3link_balances_the_thesis_drops(scenario):
+    env = gym.make("bipeds/B3D3Link-Drop-v0", scenario=scenario)
+    metrics, _ = run_episode(env, reference_policy(env), seed=0)
+    env.close()
+    assert metrics.is_success
+
+
+def test_b3d_3link_falls_from_a_twist_that_puts_its_centre_of_mass_outside_its_feet():
+    env = gym.make("bipeds/B3D3Link-Drop-v0", scenario="twisted", twist=0.8)
+    metrics, _ = run_episode(env, reference_policy(env), seed=0)
+    env.close()
+    assert metrics.fell
