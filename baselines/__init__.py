@@ -3,6 +3,7 @@
 from bipeds.baselines.biped_balance import DoubleSupportReference, SingleSupportReference
 from bipeds.baselines.lqr import BalanceGains, balance_gains
 from bipeds.baselines.monoped import MonopedReference
+from bipeds.urdf.bodies import record
 
 
 def reference_policy(env):
@@ -12,7 +13,11 @@ def reference_policy(env):
     walk, incline and stairs, and a spatial body's sagittal and frontal
     LQRs with its 5.6.2 landing in both planes."""
     base = env.unwrapped
-    if base.body.floating:
+    if base.body.floating and record(base.params.key).sagittal_twin:
+        from bipeds.baselines.sagittal_twin import SagittalTwinReference
+
+        design, make = "the planar twin's sagittal controller (6.4.1)", SagittalTwinReference.for_env
+    elif base.body.floating:
         from bipeds.baselines.spatial_balance import SpatialReference
 
         design, make = "the sagittal and frontal LQRs on the pinned spatial model (5.11, 6.4)", SpatialReference.for_env

@@ -115,6 +115,7 @@ def _spatial_gains(args) -> str:
 
     from bipeds.baselines import reference_policy
     from bipeds.envs.registry import env_id
+    from bipeds.urdf.bodies import record
 
     if args.dt is not None:
         raise ValueError(f"--dt: a spatial body's gains are designed at its env's control period; leave --dt out "
@@ -124,6 +125,10 @@ def _spatial_gains(args) -> str:
         policy = reference_policy(env)
     finally:
         env.close()
+    if not hasattr(policy, "closed_loop_poles"):
+        raise ValueError(f"body {args.body!r} is balanced by its planar twin's design (6.4.1): see "
+                         f"`bipeds gains {record(args.body).sagittal_twin.body}`, computed with {args.body}'s links "
+                         "when its env is made")
     poles = {plane: [[float(z.real), float(z.imag)] for z in values] for plane, values in policy.closed_loop_poles().items()}
     if args.json:
         return json.dumps({"body": args.body, "dt": policy.dt, "planes": policy.planes, "inputs": list(policy.torque_joint_names),

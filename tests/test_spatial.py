@@ -132,17 +132,24 @@ def test_b3d_7link_balances_pushes_from_any_direction():
     assert all(outcomes)
 
 
-def test_b3d_3link_has_no_frontal_controller():
+def test_b3d_3link_is_balanced_by_its_planar_twin_alone():
     env = gym.make("bipeds/B3D3Link-Balance-v0")
-    assert reference_policy(env).planes == "sagittal"
+    assert reference_policy(env).planes.startswith("sagittal (the planar twin")
     assert reference_policy(gym.make("bipeds/B3D5Link-Balance-v0")).planes == "sagittal and frontal"
 
 
-@pytest.mark.xfail(strict=True, reason="known limit: the Table 6.22 / 6.23 drops land 2.9 m/s fast on point feet and "
-                   "the sagittal LQR on the pinned model lets the body jackknife, its feet leaving the ground (issue 20)")
-@pytest.mark.parametrize("scenario", ["thesis", "twisted"])
-def test_b3d_3link_balances_the_thesis_drops(scenario):
-    env = gym.make("bipeds/B3D3Link-Drop-v0", scenario=scenario)
+def test_b3d_3link_balances_the_symmetric_drop_of_table_6_22():
+    env = gym.make("bipeds/B3D3Link-Drop-v0", scenario="thesis")
+    metrics, _ = run_episode(env, reference_policy(env), seed=0)
+    env.close()
+    assert metrics.is_success
+
+
+@pytest.mark.xfail(strict=True, reason="known limit: from Table 6.23's twist the lower foot lands 0.13 m before "
+                   "the other at 2.9 m/s; the impact pitches the body forward at 3 rad/s and the planar twin's "
+                   "virtual-leg LQR lets it jackknife over the hips (issue 20)")
+def test_b3d_3link_balances_the_twisted_drop_of_table_6_23():
+    env = gym.make("bipeds/B3D3Link-Drop-v0", scenario="twisted")
     metrics, _ = run_episode(env, reference_policy(env), seed=0)
     env.close()
     assert metrics.is_success

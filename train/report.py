@@ -131,6 +131,13 @@ def spatial_design_lines(body: str) -> list[str]:
         policy = reference_policy(env)
     finally:
         env.close()
+    if not hasattr(policy, "closed_loop_poles"):  # the planar twin's virtual-leg design (6.4.1)
+        gains = policy.planar.monoped.gains
+        return [f"### {body}", "", f"{policy.planes}: the virtual leg of its planar twin "
+                f"{record(body).sagittal_twin.body} with its own links; states: {', '.join(gains.model.states)}; "
+                f"inputs: {', '.join(gains.model.inputs)}", "", "```",
+                np.array2string(gains.K, precision=4, suppress_small=True, max_line_width=120), "```",
+                f"closed-loop poles: {np.array2string(gains.closed_loop_poles, precision=2, max_line_width=120)}", ""]
     lines = [f"### {body}", "", f"planes controlled: {policy.planes}; inputs: {', '.join(policy.torque_joint_names)}; "
              f"pinned model: {policy.model.null_space.shape[1]} coordinates", ""]
     for name, poles in policy.closed_loop_poles().items():

@@ -36,7 +36,7 @@
   <joint name="left_hip" type="continuous">
     <parent link="torso"/>
     <child link="left_leg"/>
-    <origin xyz="0 0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
+    <origin xyz="0 0.3 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
   </joint>
   <link name="left_leg_end">
@@ -83,7 +83,7 @@
   <joint name="right_hip" type="continuous">
     <parent link="torso"/>
     <child link="right_leg"/>
-    <origin xyz="0 -0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
+    <origin xyz="0 -0.3 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
   </joint>
   <link name="right_leg_end">

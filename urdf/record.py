@@ -53,6 +53,16 @@ class SpatialDrop:
 
 
 @dataclass(frozen=True)
+class SagittalTwin:
+    """The planar body (and variant) whose sagittal controller a spatial body uses, with the spatial
+    body's own masses and lengths (6.4.1: b3d-3link balanced by the 3-link planar biped's)."""
+
+    source: str
+    body: str
+    variant: str | None = None
+
+
+@dataclass(frozen=True)
 class BalanceCase:
     """A thesis balancing test case, relative to the linearised equilibrium: link -> (angle offset, rate)."""
 
@@ -102,6 +112,7 @@ class BodyRecord:
     task_variants: dict = field(default_factory=dict)
     drop: InitialCondition | SpatialDrop | None = None
     twisted_drop: SpatialDrop | None = None  # a spatial body's drop with a frontal twist (Table 6.23)
+    sagittal_twin: SagittalTwin | None = None
     balance_case: BalanceCase | None = None
     lqr_weights: LqrWeights | None = None
     matching_monoped: str | None = None
