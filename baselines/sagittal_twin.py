@@ -1,14 +1,23 @@
-"""A spatial body balanced by its planar twin's sagittal controller (thesis 6.4.1).
+"""A spatial body balanced by its planar twin's sagittal controller and its own frontal LQR (5.11, 6.4.1).
 
 The thesis balanced b3d-3link with "the same sagittal plane controller as the
-3-link planar biped": the spatial body is seen in its sagittal plane (the hip's
-x and z, the body link's pitch, the joints, the pads' contacts), the planar
-biped's reference policy (:mod:`bipeds.baselines.biped_balance`: the virtual-leg
-landing and LQR) acts on that projection, and its torques drive the spatial
-joints.  The planar twin's link table is the spatial body's own masses and
-lengths, so its gains follow ``link_masses`` / ``link_lengths``.  Nothing
-controls the frontal plane: a twist whose projected centre of mass stays between
-the feet settles on the ground, a larger one falls (6.4.1).
+3-link planar biped" and proposed sagittal and frontal controllers acting
+independently (5.11).  Here:
+
+* **Sagittal**: the spatial body is seen in the vertical plane along its heading
+  (the hip's x and z, the body link's pitch, the sagittal joints, the pads'
+  contacts); the planar twin's reference policy acts on that projection (a
+  monoped's landing and pinned-foot LQR, :mod:`bipeds.baselines.monoped`; a biped's
+  virtual leg, :mod:`bipeds.baselines.biped_balance`) and its torques drive the
+  spatial body's sagittal joints.  The twin's link table is the spatial body's own
+  masses and lengths (the names are the same), so its gains follow
+  ``link_masses`` / ``link_lengths``.
+* **Frontal**: where the body has frontal joints, the frontal LQR of its own pinned
+  model (:mod:`bipeds.baselines.spatial_balance`, the mirror-odd part driven by the
+  frontal joints alone) and, in flight, the 5.6.2 foot placement across the body.
+  b3d-3link has no frontal joint: nothing controls its frontal plane, so a twist
+  whose projected centre of mass stays between the feet settles on the ground and
+  a larger one falls (6.4.1).
 """
 
 from __future__ import annotations
@@ -18,10 +27,12 @@ import math
 import numpy as np
 
 from bipeds.baselines.biped_balance import DoubleSupportReference
+from bipeds.baselines.monoped import MonopedReference
+from bipeds.baselines.spatial_balance import SpatialReference
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.pinned import quaternion_matrix
-from bipeds.urdf.planar import planar_model
+from bipeds.urdf.planar import PITCH_AXIS, planar_model
 
 
 def twin_parameters(params):
@@ -38,7 +49,6 @@ class SagittalTwinReference:
     def __init__(self, env):
         base = env.unwrapped
         self.params = base.params
-        self.planes = "sagittal (the planar twin's controller)"
         self.torque_joint_names = base.torque_joint_names
         self._limits = base.body.torque_limits
         planar = twin_parameters(self.params)
@@ -47,14 +57,25 @@ class SagittalTwinReference:
         names = ([f"q_{j}" for j in self._planar_joints] + [f"qd_{j}" for j in self._planar_joints]
                  + [f"contact_{link.name}" for link in model.pads])
         torque_names = tuple(j.name for j in model.body_joints if j.role != "extension" and j.torque_limit > 0)
-        planar_limits = np.array([next(j.torque_limit for j in model.joints if j.name == n) for n in torque_names])
-        self.planar = DoubleSupportReference(planar, names, torque_names, planar_limits, base.dt)
-        self._planar_limits = planar_limits
+        self._planar_limits = np.array([next(j.torque_limit for j in model.joints if j.name == n)
+                                        for n in torque_names])
+        twin = DoubleSupportReference if planar.legs else MonopedReference
+        self.planar = twin(planar, names, torque_names, self._planar_limits, base.dt)
+        # a spatial joint turning about the planar pitch axis counts as the twin's joint, one about the
+        # opposite axis with its sign reversed
+        spec = {j.name: j for j in base.body.model.joints}
+        axes = base.body.joint_axes()
+        self._sign = {n: float(np.sign(axes[n] @ np.asarray(PITCH_AXIS))) for n in torque_names}
         self._joints = base.body.joint_names
         self._n_q, self._n_qd = len(base.body.position_names), len(base.body.velocity_names)
         self._base_com = np.asarray(base.body.model.links[0].inertial.com, float)
         self._rest = self.params.rest_rotation
-        self._torque_rows = [torque_names.index(n) for n in self.torque_joint_names]
+        self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
+        self._frontal = None
+        if any(spec[n].role.startswith("frontal") for n in self.torque_joint_names):
+            self._frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
+                                             self._limits, base.dt, frontal_only=True)
+        self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if self._frontal else "")
 
     @classmethod
     def for_env(cls, env) -> "SagittalTwinReference":
@@ -62,6 +83,8 @@ class SagittalTwinReference:
 
     def reset(self) -> None:
         self.planar.reset()
+        if self._frontal is not None:
+            self._frontal.reset()
 
     def projection(self, obs: np.ndarray) -> np.ndarray:
         """The planar twin's observation of the spatial body's sagittal plane: the vertical plane along its
@@ -71,7 +94,7 @@ class SagittalTwinReference:
         R = quaternion_matrix(q[3:7])
         lever = R @ self._base_com
         body = R @ self._rest.T
-        heading = math.atan2(body[1, 0], body[0, 0])  # the sagittal plane turns with the body's yaw
+        heading = math.atan2(body[1, 0], body[0, 0])
         c, s = math.cos(heading), math.sin(heading)
         turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
         hip = turn @ (q[:3] - lever)
@@ -80,8 +103,11 @@ class SagittalTwinReference:
         pitch = -math.atan2(up[0], up[2])  # the planar pitch turns about -y: positive leans back
         joints = dict(zip(self._joints, q[FREE_BASE_POSITIONS:]))
         rates = dict(zip(self._joints, qd[FREE_BASE_VELOCITIES:]))
-        positions = {"root_x": hip[0], "root_z": hip[2], "root_pitch": pitch, **joints}
-        velocities = {"root_x": hip_velocity[0], "root_z": hip_velocity[2], "root_pitch": -rate[1], **rates}
+        positions = {"root_x": hip[0], "root_z": hip[2], "root_pitch": pitch}
+        velocities = {"root_x": hip_velocity[0], "root_z": hip_velocity[2], "root_pitch": -rate[1]}
+        for name in self._planar_joints[3:]:
+            sign = self._sign.get(name, 1.0)
+            positions[name], velocities[name] = sign * joints[name], sign * rates[name]
         return np.concatenate([[positions[j] for j in self._planar_joints],
                                [velocities[j] for j in self._planar_joints], contact])
 
@@ -89,10 +115,18 @@ class SagittalTwinReference:
         observation = np.asarray(observation, dtype=float)
         batch = observation.reshape(-1, observation.shape[-1])
         planar = np.array([self.projection(o) for o in batch])
-        actions, state = self.planar.predict(planar, state, episode_start, deterministic)
+        planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)
+        planar_actions = planar_actions.reshape(len(batch), -1)
         n = len(self._planar_limits)
-        torques = actions[:, :n] * self._planar_limits
-        spatial = np.concatenate([np.clip(torques[:, self._torque_rows] / self._limits, -1, 1), actions[:, n:]], axis=1)
-        spatial = spatial.astype(np.float32)
-        return (spatial if observation.ndim == 2 else spatial[0]), state
-
+        signs = np.array(list(self._sign.values()))
+        if self._frontal is not None:
+            self._frontal.start(len(batch), episode_start)
+        actions = np.zeros((len(batch), len(self.torque_joint_names) + planar_actions.shape[1] - n), np.float32)
+        for k, obs in enumerate(batch):
+            torques = np.zeros(len(self.torque_joint_names))
+            torques[self._sagittal_rows] = signs * planar_actions[k, :n] * self._planar_limits
+            if self._frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
+                torques += self._frontal.torques(obs, k)
+            actions[k, : len(torques)] = np.clip(torques / self._limits, -1.0, 1.0)
+            actions[k, len(torques):] = planar_actions[k, n:]
+        return (actions if observation.ndim == 2 else actions[0]), state

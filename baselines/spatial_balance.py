@@ -91,7 +91,10 @@ def plane_gains(plane: PlaneModel, inertias: np.ndarray, dt: float) -> np.ndarra
 class SpatialReference:
     """``predict(obs) -> (action, state)`` in the shape of a stable-baselines3 policy (see module docstring)."""
 
-    def __init__(self, params, observation_names, torque_joint_names, torque_limits, dt: float):
+    def __init__(self, params, observation_names, torque_joint_names, torque_limits, dt: float,
+                 frontal_only: bool = False):
+        """``frontal_only``: the frontal LQR alone (the mirror-odd part, which every joint's odd combination
+        drives), beside a sagittal controller of another kind (:mod:`bipeds.baselines.sagittal_twin`)."""
         self.params = params
         self.torque_joint_names = tuple(torque_joint_names)
         self.limits = np.asarray(torque_limits, dtype=float)
@@ -103,15 +106,19 @@ class SpatialReference:
         self._n_servo = len([j for j in self.body.model.joints if j.role == "extension"])
         self.biped = bool(any(link.side for link in self.body.model.pads))
         self._left = np.array([link.side == "left" for link in self.body.model.pads])
+        spec = {j.name: j for j in self.body.model.joints}
         frontal = any(j.role.startswith("frontal") for j in self.body.model.joints if not j.passive)
-        planes = [self.model.sagittal] + ([self.model.frontal] if frontal else [])
-        self.planes = "sagittal and frontal" if frontal else "sagittal"
+        if frontal_only:
+            named = (("frontal", self.model.frontal),)
+        else:
+            named = (("sagittal", self.model.sagittal),) + ((("frontal", self.model.frontal),) if frontal else ())
+        self.planes = " and ".join(name for name, _ in named)
         # u = u0 - K (z, z_d), the planes' gains mapped back onto the reduced coordinates and the joints
         m = self.model.null_space.shape[1]
         self.K = np.zeros((len(self.torque_joint_names), 2 * m))
         inertias = self.body.joint_inertias(self.model.q0)
-        self._gains = {}
-        for name, plane in zip(("sagittal", "frontal"), planes):
+        self._gains, self._planes = {}, dict(named)
+        for name, plane in named:
             gains = self._gains[name] = plane_gains(plane, inertias, dt)
             k = plane.basis.shape[1]
             self.K += plane.inputs @ gains @ np.block([[plane.basis.T, np.zeros((k, m))],
@@ -121,7 +128,6 @@ class SpatialReference:
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
         self.flight = FlightServo(self.body, self._q0, self.torque_joint_names, self.limits, dt)
         # each ankle and the pads of the foot it turns: the pinned model's ankle torque assumes a flat foot
-        spec = {j.name: j for j in self.body.model.joints}
         pads = [link.name for link in self.body.model.pads]
         self._ankles = [(row, np.array([k for k, pad in enumerate(pads) if pad.startswith(spec[name].name.split("ankle")[0])]))
                         for row, name in enumerate(self.torque_joint_names) if spec[name].role == "ankle"]
@@ -133,7 +139,7 @@ class SpatialReference:
     def closed_loop_poles(self) -> dict[str, np.ndarray]:
         """Each controlled plane's closed-loop poles, as continuous equivalents ln(z) / dt."""
         out = {}
-        for name, plane in (("sagittal", self.model.sagittal), ("frontal", self.model.frontal))[:len(self._gains)]:
+        for name, plane in self._planes.items():
             discrete = control.c2d(control.ss(plane.A, plane.B, np.eye(len(plane.A)), 0), self.dt)
             z = np.linalg.eigvals(np.asarray(discrete.A) - np.asarray(discrete.B) @ self._gains[name])
             out[name] = np.log(z.astype(complex)) / self.dt
@@ -152,16 +158,12 @@ class SpatialReference:
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
         batch = observation.reshape(-1, observation.shape[-1])
-        if self._sent is None or len(self._sent) != len(batch):
-            self._sent = np.full((len(batch), len(self.torque_joint_names)), np.nan)
-            self._airborne = np.full(len(batch), self._airborne_steps)  # airborne from the first step on
-        if episode_start is not None:
-            starting = np.asarray(episode_start, dtype=bool).reshape(-1)
-            self._sent[starting], self._airborne[starting] = np.nan, self._airborne_steps
+        self.start(len(batch), episode_start)
         actions = np.empty((len(batch), len(self.torque_joint_names) + self._n_servo), np.float32)
         for k, obs in enumerate(batch):
-            self._airborne[k] = 0 if self.split(obs)[2].any() else self._airborne[k] + 1
-            actions[k] = self._act(obs, self._sent[k], landed=self._airborne[k] < self._airborne_steps)
+            scaled = self.torques(obs, k) / self.limits
+            actions[k] = 0.0
+            actions[k, : len(scaled)] = scaled / max(1.0, float(np.abs(scaled).max(initial=0.0)))  # u's direction kept
         return (actions if observation.ndim == 2 else actions[0]), state
 
     # -- control laws ------------------------------------------------------------------
@@ -195,10 +197,21 @@ class SpatialReference:
         u = self.model.u0 - self.K @ self.stance_state(q, qd)
         return u * min(1.0, self._balance_cap / max(float(np.abs(u).max(initial=0.0)), 1e-9))
 
-    def _act(self, obs: np.ndarray, sent: np.ndarray, landed: bool) -> np.ndarray:
-        """``sent``: this environment's last balance torques, updated in place."""
+    def start(self, batch: int, episode_start=None) -> None:
+        """Size the per-environment history for ``batch`` rows; forget it where an episode starts."""
+        if self._sent is None or len(self._sent) != batch:
+            self._sent = np.full((batch, len(self.torque_joint_names)), np.nan)
+            self._airborne = np.full(batch, self._airborne_steps)  # airborne from the first step on
+        if episode_start is not None:
+            starting = np.asarray(episode_start, dtype=bool).reshape(-1)
+            self._sent[starting], self._airborne[starting] = np.nan, self._airborne_steps
+
+    def torques(self, obs: np.ndarray, row: int) -> np.ndarray:
+        """The joint torques for environment ``row`` of the batch (:meth:`start` sized it)."""
         q, qd, contact = self.split(obs)
-        if landed:
+        self._airborne[row] = 0 if contact.any() else self._airborne[row] + 1
+        sent = self._sent[row]
+        if self._airborne[row] < self._airborne_steps:
             torques = self.balance_torques(q, qd)
             if not np.isnan(sent).any():
                 torques = TORQUE_SMOOTHING * torques + (1.0 - TORQUE_SMOOTHING) * sent
@@ -207,13 +220,9 @@ class SpatialReference:
             if rocking:  # a foot on part of its sole: its ankle keeps it level, as in flight
                 torques = torques.copy()
                 torques[rocking] = self.flight.torques(q, qd)[rocking]
-        else:
-            torques = self.flight.torques(q, qd)
-            sent[:] = np.nan
-        scaled = torques / self.limits
-        action = np.zeros(len(self.torque_joint_names) + self._n_servo)
-        action[: len(scaled)] = scaled / max(1.0, float(np.abs(scaled).max(initial=0.0)))  # keep u's direction
-        return action
+            return torques
+        sent[:] = np.nan
+        return self.flight.torques(q, qd)
 
 
 def _quaternion(R):

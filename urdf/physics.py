@@ -152,6 +152,15 @@ class Body:
             base[:3, :3] = self.params.rest_rotation
         return TreeKinematics(self.model).frames({}, base)[self.body_link_name][:3, :3]
 
+    def joint_axes(self) -> dict[str, np.ndarray]:
+        """The world axis of every movable joint with the body upright at rest (joints at zero)."""
+        base = np.eye(4)
+        if self.floating:
+            base[:3, :3] = self.params.rest_rotation
+        frames = TreeKinematics(self.model).frames({}, base)
+        return {link.joint.name: frames[link.name][:3, :3] @ np.asarray(link.joint.axis, float)
+                for link in self.model.links if link.joint is not None and link.joint.movable}
+
     # -- configuration -------------------------------------------------------
     def pose_vector(self, position, rotation: np.ndarray, joints: dict[str, float] | None = None) -> np.ndarray:
         """A floating body's ``q``: its base link's frame at world ``position`` (the torso's foot, or the

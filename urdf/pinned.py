@@ -97,6 +97,14 @@ class PinnedModel:
     sagittal: PlaneModel
     frontal: PlaneModel
     gravity_residual: float  # |grad V - N' h(q0)|: the potential's gradient against PyBullet's inverse dynamics
+    mirror: np.ndarray  # the mirror on the reduced coordinates z
+    input_mirror: np.ndarray  # the mirror on the torques, ``inputs`` order
+
+    def plane(self, parity: float, driven: np.ndarray) -> PlaneModel:
+        """The plane of ``parity`` (+1: sagittal, -1: frontal) driven only by the inputs ``driven`` marks
+        (a mask over ``inputs``; the mirror maps them onto each other)."""
+        mirror = np.where(np.outer(driven, driven), self.input_mirror, 0.0)
+        return _plane(self.mass, self.damping, self.stiffness, self.forcing, self.mirror, mirror, parity, driven)
 
 
 class PinnedBody:
@@ -223,7 +231,7 @@ class PinnedBody:
         P = N.T @ self.mirror(q0) @ N
         P_u = self.input_mirror()
         return PinnedModel(q0, N, M, H, D, F, np.where(np.abs(u0) < 1e-9, 0.0, u0), self.inputs,
-                           _plane(M, D, H, F, P, P_u, +1.0), _plane(M, D, H, F, P, P_u, -1.0), residual)
+                           _plane(M, D, H, F, P, P_u, +1.0), _plane(M, D, H, F, P, P_u, -1.0), residual, P, P_u)
 
     # -- the mirror -------------------------------------------------------------------------
     def _partners(self, names) -> list[tuple[int, float]]:
@@ -276,12 +284,15 @@ def _quaternion(R: np.ndarray) -> np.ndarray:
     return quaternion_of(R)
 
 
-def _plane(M, D, H, F, P, P_u, parity: float) -> PlaneModel:
-    """The part of the model on which the mirror acts as ``parity`` (+1: sagittal, -1: frontal)."""
+def _plane(M, D, H, F, P, P_u, parity: float, driven: np.ndarray | None = None) -> PlaneModel:
+    """The part of the model on which the mirror acts as ``parity`` (+1: sagittal, -1: frontal), driven by
+    the inputs ``driven`` marks (default all)."""
     values, vectors = np.linalg.eigh((P + P.T) / 2.0)
     basis = vectors[:, np.abs(values - parity) < 1e-6]
     values_u, vectors_u = np.linalg.eigh((P_u + P_u.T) / 2.0)
     inputs = vectors_u[:, np.abs(values_u - parity) < 1e-6]
+    if driven is not None:
+        inputs = inputs[:, np.abs(inputs[~np.asarray(driven, bool)]).max(axis=0, initial=0.0) < 1e-9]
     k = basis.shape[1]
     mass = basis.T @ M @ basis
     A = np.zeros((2 * k, 2 * k))

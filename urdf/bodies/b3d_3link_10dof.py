@@ -5,7 +5,7 @@ from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.bodies.b3d_3link import EXTENSIONS, LEG, LINKS, PADS
 from bipeds.urdf.dh import SpatialBody
 from bipeds.urdf.parameters import HIP_HALF_WIDTH
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord, SagittalTwin
 
 RECORD = BodyRecord(
     parameters=SpatialBody(
@@ -24,4 +24,5 @@ RECORD = BodyRecord(
         pads=PADS,
     ),
     tasks=SPATIAL_TASKS,
+    sagittal_twin=SagittalTwin("5.11", "b2d-3link", "walk"),  # Table 6.16's links
 )

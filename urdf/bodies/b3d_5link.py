@@ -4,7 +4,7 @@
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
 from bipeds.urdf.parameters import HIP_HALF_WIDTH, PAD_RADIUS
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord, SagittalTwin
 
 THIGH, SHANK = 0.5, 0.5  # L_3 = L_6, L_4 = L_7, m
 
@@ -30,4 +30,5 @@ RECORD = BodyRecord(
         damping=0.1,
     ),
     tasks=SPATIAL_TASKS,
+    sagittal_twin=SagittalTwin("5.11", "b2d-5link"),  # Table 6.9's links
 )

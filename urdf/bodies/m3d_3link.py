@@ -4,7 +4,7 @@ knee), 9 DOF.  Masses and lengths are the planar m2d-3link's (Table 6.3)."""
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
 from bipeds.urdf.parameters import PAD_RADIUS
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
+from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord, SagittalTwin
 
 THIGH, SHANK = 0.5, 0.5  # L_2, L_3, m (Table 6.3)
 
@@ -24,4 +24,5 @@ RECORD = BodyRecord(
         damping=0.1,
     ),
     tasks=SPATIAL_TASKS,
+    sagittal_twin=SagittalTwin("5.11", "m2d-3link"),  # Table 6.3's links
 )
