@@ -13,8 +13,9 @@ independently (5.11).  Here:
   masses and lengths (the names are the same), so its gains follow
   ``link_masses`` / ``link_lengths``.
 * **Frontal**: where the body has frontal joints, the frontal LQR of its own pinned
-  model (:mod:`bipeds.baselines.spatial_balance`, the mirror-odd part driven by the
-  frontal joints alone) and, in flight, the 5.6.2 foot placement across the body.
+  model (:mod:`bipeds.baselines.spatial_balance`, the mirror-odd part; its torques
+  are odd combinations, which the twin's virtual leg does not feel) and, in
+  flight, the 5.6.2 foot placement across the body on the frontal joints.
   b3d-3link has no frontal joint: nothing controls its frontal plane, so a twist
   whose projected centre of mass stays between the feet settles on the ground and
   a larger one falls (6.4.1).
@@ -71,11 +72,11 @@ class SagittalTwinReference:
         self._base_com = np.asarray(base.body.model.links[0].inertial.com, float)
         self._rest = self.params.rest_rotation
         self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
-        self._frontal = None
+        self.frontal = None
         if any(spec[n].role.startswith("frontal") for n in self.torque_joint_names):
-            self._frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
+            self.frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
                                              self._limits, base.dt, frontal_only=True)
-        self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if self._frontal else "")
+        self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if self.frontal else "")
 
     @classmethod
     def for_env(cls, env) -> "SagittalTwinReference":
@@ -83,8 +84,8 @@ class SagittalTwinReference:
 
     def reset(self) -> None:
         self.planar.reset()
-        if self._frontal is not None:
-            self._frontal.reset()
+        if self.frontal is not None:
+            self.frontal.reset()
 
     def projection(self, obs: np.ndarray) -> np.ndarray:
         """The planar twin's observation of the spatial body's sagittal plane: the vertical plane along its
@@ -119,14 +120,14 @@ class SagittalTwinReference:
         planar_actions = planar_actions.reshape(len(batch), -1)
         n = len(self._planar_limits)
         signs = np.array(list(self._sign.values()))
-        if self._frontal is not None:
-            self._frontal.start(len(batch), episode_start)
+        if self.frontal is not None:
+            self.frontal.start(len(batch), episode_start)
         actions = np.zeros((len(batch), len(self.torque_joint_names) + planar_actions.shape[1] - n), np.float32)
         for k, obs in enumerate(batch):
             torques = np.zeros(len(self.torque_joint_names))
             torques[self._sagittal_rows] = signs * planar_actions[k, :n] * self._planar_limits
-            if self._frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
-                torques += self._frontal.torques(obs, k)
+            if self.frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
+                torques += self.frontal.torques(obs, k)
             actions[k, : len(torques)] = np.clip(torques / self._limits, -1.0, 1.0)
             actions[k, len(torques):] = planar_actions[k, n:]
         return (actions if observation.ndim == 2 else actions[0]), state

@@ -108,6 +108,9 @@ class SpatialReference:
         self._left = np.array([link.side == "left" for link in self.body.model.pads])
         spec = {j.name: j for j in self.body.model.joints}
         frontal = any(j.role.startswith("frontal") for j in self.body.model.joints if not j.passive)
+        # the joints its flight servo drives: all, or beside another sagittal controller the frontal ones
+        self._flight_joints = np.array([not frontal_only or spec[n].role.startswith("frontal")
+                                        for n in self.torque_joint_names])
         if frontal_only:
             named = (("frontal", self.model.frontal),)
         else:
@@ -130,7 +133,8 @@ class SpatialReference:
         # each ankle and the pads of the foot it turns: the pinned model's ankle torque assumes a flat foot
         pads = [link.name for link in self.body.model.pads]
         self._ankles = [(row, np.array([k for k, pad in enumerate(pads) if pad.startswith(spec[name].name.split("ankle")[0])]))
-                        for row, name in enumerate(self.torque_joint_names) if spec[name].role == "ankle"]
+                        for row, name in enumerate(self.torque_joint_names)
+                        if spec[name].role == "ankle" and self._flight_joints[row]]
         self._balance_cap = BALANCE_TORQUE_CAP * self.body.kinematics.total_mass * GRAVITY * self.flight.leg_length
         self.dt = dt
         self._sent = None  # per environment, the torques last sent (NaN at an episode's start or in flight)
@@ -206,6 +210,10 @@ class SpatialReference:
             starting = np.asarray(episode_start, dtype=bool).reshape(-1)
             self._sent[starting], self._airborne[starting] = np.nan, self._airborne_steps
 
+    def airborne(self, row: int) -> bool:
+        """Whether environment ``row`` was in flight at its last :meth:`torques`."""
+        return bool(self._airborne[row] >= self._airborne_steps)
+
     def torques(self, obs: np.ndarray, row: int) -> np.ndarray:
         """The joint torques for environment ``row`` of the batch (:meth:`start` sized it)."""
         q, qd, contact = self.split(obs)
@@ -222,7 +230,7 @@ class SpatialReference:
                 torques[rocking] = self.flight.torques(q, qd)[rocking]
             return torques
         sent[:] = np.nan
-        return self.flight.torques(q, qd)
+        return np.where(self._flight_joints, self.flight.torques(q, qd), 0.0)
 
 
 def _quaternion(R):

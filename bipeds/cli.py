@@ -125,10 +125,10 @@ def _spatial_gains(args) -> str:
         policy = reference_policy(env)
     finally:
         env.close()
-    if not hasattr(policy, "closed_loop_poles"):
-        raise ValueError(f"body {args.body!r} is balanced by its planar twin's design (6.4.1): see "
-                         f"`bipeds gains {record(args.body).sagittal_twin.body}`, computed with {args.body}'s links "
-                         "when its env is made")
+    if hasattr(policy, "planar"):
+        raise ValueError(f"body {args.body!r} is balanced in its sagittal plane by its planar twin's design (5.11, "
+                         f"6.4.1): see `bipeds gains {record(args.body).sagittal_twin.body}`, computed with "
+                         f"{args.body}'s links when its env is made (the report prints both planes)")
     poles = {plane: [[float(z.real), float(z.imag)] for z in values] for plane, values in policy.closed_loop_poles().items()}
     if args.json:
         return json.dumps({"body": args.body, "dt": policy.dt, "planes": policy.planes, "inputs": list(policy.torque_joint_names),

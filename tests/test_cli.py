@@ -251,7 +251,7 @@ def test_report_progress_stays_quiet_off_a_terminal_and_workers_give_the_same_ce
 
 
 def test_gains_of_a_spatial_body_print_both_planes():
-    out = run_cli("gains", "b3d-5link", "--json")
+    out = run_cli("gains", "b3d-8link", "--json")
     data = json.loads(out.stdout)
-    assert data["planes"] == "sagittal and frontal" and len(data["K"]) == 6
+    assert data["planes"] == "sagittal and frontal" and len(data["K"]) == 9
     assert all(z[0] < 0 for plane in data["closed_loop_eigenvalues"].values() for z in plane)

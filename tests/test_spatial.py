@@ -124,18 +124,30 @@ def test_every_spatial_body_stands_under_its_reference(env_id):
     assert metrics.is_success
 
 
-def test_b3d_7link_balances_pushes_from_any_direction():
-    env = gym.make("bipeds/B3D7Link-Balance-v0")
+@pytest.mark.parametrize("body", ["B3D7Link", "B3D8Link17DOF"])
+def test_footed_bipeds_balance_pushes_from_any_direction(body):
+    env = gym.make(f"bipeds/{body}-Balance-v0")
     policy = reference_policy(env)
     outcomes = [run_episode(env, policy, seed)[0].is_success for seed in range(4)]
     env.close()
     assert all(outcomes)
 
 
+@pytest.mark.parametrize("body", ["B3D5Link", "B3D7Link", "B3D3Link10DOF"])
+def test_bipeds_with_frontal_hips_land_forward_drops(body):
+    env = gym.make(f"bipeds/{body}-Drop-v0", vy_range=(0.0, 0.0), reset_noise_scale=0.02)
+    policy = reference_policy(env)
+    outcomes = [run_episode(env, policy, seed)[0].is_success for seed in range(3)]
+    env.close()
+    assert all(outcomes)
+
+
 def test_b3d_3link_is_balanced_by_its_planar_twin_alone():
     env = gym.make("bipeds/B3D3Link-Balance-v0")
-    assert reference_policy(env).planes.startswith("sagittal (the planar twin")
-    assert reference_policy(gym.make("bipeds/B3D5Link-Balance-v0")).planes == "sagittal and frontal"
+    assert reference_policy(env).planes == "sagittal (the planar twin's controller)"
+    twin = reference_policy(gym.make("bipeds/B3D5Link-Balance-v0"))
+    assert twin.planes == "sagittal (the planar twin's controller) and frontal"
+    assert reference_policy(gym.make("bipeds/B3D8Link-Balance-v0")).planes == "sagittal and frontal"
 
 
 def test_b3d_3link_balances_the_symmetric_drop_of_table_6_22():

@@ -131,13 +131,18 @@ def spatial_design_lines(body: str) -> list[str]:
         policy = reference_policy(env)
     finally:
         env.close()
-    if not hasattr(policy, "closed_loop_poles"):  # the planar twin's virtual-leg design (6.4.1)
-        gains = policy.planar.monoped.gains
-        return [f"### {body}", "", f"{policy.planes}: the virtual leg of its planar twin "
-                f"{record(body).sagittal_twin.body} with its own links; states: {', '.join(gains.model.states)}; "
-                f"inputs: {', '.join(gains.model.inputs)}", "", "```",
-                np.array2string(gains.K, precision=4, suppress_small=True, max_line_width=120), "```",
-                f"closed-loop poles: {np.array2string(gains.closed_loop_poles, precision=2, max_line_width=120)}", ""]
+    if hasattr(policy, "planar"):  # the planar twin's design (6.4.1, 5.11), and the frontal LQR
+        planar = policy.planar
+        gains = planar.monoped.gains if hasattr(planar, "monoped") else planar.gains
+        lines = [f"### {body}", "", f"sagittal: the planar twin {record(body).sagittal_twin.body}'s design with "
+                 f"{body}'s links; states: {', '.join(gains.model.states)}; inputs: {', '.join(gains.model.inputs)}",
+                 "", "```", np.array2string(gains.K, precision=4, suppress_small=True, max_line_width=120), "```",
+                 f"closed-loop poles: {np.array2string(gains.closed_loop_poles, precision=2, max_line_width=120)}", ""]
+        if policy.frontal is not None:
+            for name, poles in policy.frontal.closed_loop_poles().items():
+                lines += [f"{name} closed-loop poles [1/s]: {np.array2string(poles, precision=2, max_line_width=120)}",
+                          ""]
+        return lines
     lines = [f"### {body}", "", f"planes controlled: {policy.planes}; inputs: {', '.join(policy.torque_joint_names)}; "
              f"pinned model: {policy.model.null_space.shape[1]} coordinates", ""]
     for name, poles in policy.closed_loop_poles().items():
