@@ -16,7 +16,7 @@ from pybullet_utils import bullet_client
 
 from bipeds.checks import checked_bool, checked_choice, checked_integer, checked_mapping, checked_number
 from bipeds.envs import posture
-from bipeds.envs.contact import CONTACT_MODELS, ThesisPads
+from bipeds.envs.contact import CONTACT_MODELS, SpatialThesisPads, ThesisPads
 from bipeds.envs.registry import task_class, task_variant
 from bipeds.envs.terrain import Terrain
 from bipeds.urdf.bodies import body_parameters
@@ -97,7 +97,7 @@ class BipedEnv(gym.Env):
 
     **Contact** (``contact_model``): ``"pybullet"`` (default), PyBullet's own
     contact made compliant at the pads; or ``"thesis"``, the thesis' anchored
-    spring-damper pads of 4.3 (:mod:`bipeds.envs.contact`), planar bodies only.
+    spring-damper pads of 4.3 (:mod:`bipeds.envs.contact`), in 3D for a spatial body.
 
     Keyword arguments: ``mu`` and ``slope_deg`` (numbers or ``(low, high)``
     ranges, see :class:`~bipeds.envs.terrain.Terrain`), ``scenario`` and the
@@ -154,10 +154,8 @@ class BipedEnv(gym.Env):
         for link in self.body.pad_links:
             client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
         self.contact_model = contact_model
-        if contact_model == "thesis" and self.body.floating:
-            raise ValueError(f"contact_model='thesis': the thesis' pad model (4.3) is planar here, and {body} is a "
-                             "spatial body; use contact_model='pybullet'")
-        self._pads = ThesisPads(client, self.body, self.terrain, self.ground, physics_dt) if contact_model == "thesis" else None
+        pads = SpatialThesisPads if self.body.floating else ThesisPads
+        self._pads = pads(client, self.body, self.terrain, self.ground, physics_dt) if contact_model == "thesis" else None
         self._saved = client.saveState()
 
         n_act = len(self.body.torque_joints) + len(self.body.servo_joints)
@@ -253,6 +251,8 @@ class BipedEnv(gym.Env):
         torques = self._torques.tolist()
         for k in range(self.frame_skip):
             self._set_motors(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
+            if body.passive_joints:  # 4.2.4's passive spring-dampers
+                self._set_motors(body.id, body.passive_joints, p.TORQUE_CONTROL, forces=body.spring_torques())
             push = self.task.external_force(self.time + k * self.physics_dt)
             if push and body.floating:  # horizontal, at the body link's centre of mass
                 self._push_spatial(push)

@@ -63,9 +63,44 @@ def test_spatial_keywords_are_refused_on_planar_bodies():
         gym.make("bipeds/B3D5Link-Drop-v0", scenario="twisted")
 
 
-def test_the_thesis_pad_model_is_refused_with_a_reason():
-    with pytest.raises(ValueError, match="contact_model='thesis'.*spatial"):
-        gym.make("bipeds/B3D5Link-Drop-v0", contact_model="thesis")
+def test_the_thesis_pads_carry_a_standing_body_in_3d():
+    env = gym.make("bipeds/B3D7Link-Balance-v0", scenario="still", contact_model="thesis")
+    obs, info = env.reset(seed=0)
+    weight = env.unwrapped.body.total_mass * 9.81
+    assert info["pad_contact"].all() and abs(info["pad_forces"][:, 2].sum() - weight) < 0.02 * weight
+    policy = reference_policy(env)
+    for _ in range(240):
+        obs, _, terminated, _, info = env.step(policy.predict(obs)[0])
+        assert not terminated
+    assert abs(info["pad_forces"][:, 2].sum() - weight) < 0.05 * weight
+    env.close()
+
+
+def test_the_thesis_pads_keep_inside_the_friction_cone():
+    env = gym.make("bipeds/B3D5Link-Drop-v0", contact_model="thesis", mu=0.2, vy_range=(1.0, 1.0),
+                   vx_range=(1.0, 1.0))
+    policy = reference_policy(env)
+    obs, _ = env.reset(seed=0)
+    loaded = 0
+    for _ in range(120):
+        obs, _, terminated, _, info = env.step(policy.predict(obs)[0])
+        for force, touching in zip(info["pad_forces"], info["pad_contact"]):
+            if touching:
+                loaded += 1
+                assert np.hypot(force[0], force[1]) <= 0.2 * force[2] * (1 + 1e-6) + 1e-9
+        if terminated:
+            break
+    env.close()
+    assert loaded > 20
+
+
+@pytest.mark.parametrize("body", ["B3D5Link", "B3D7Link"])
+def test_the_reference_balances_on_the_thesis_pads(body):
+    env = gym.make(f"bipeds/{body}-Balance-v0", contact_model="thesis")
+    policy = reference_policy(env)
+    outcomes = [run_episode(env, policy, seed)[0].is_success for seed in range(2)]
+    env.close()
+    assert all(outcomes)
 
 
 def test_link_masses_and_lengths_reshape_a_spatial_body():
@@ -172,3 +207,20 @@ def test_b3d_3link_falls_from_a_twist_that_puts_its_centre_of_mass_outside_its_f
     metrics, _ = run_episode(env, reference_policy(env), seed=0)
     env.close()
     assert metrics.fell
+
+
+def test_passive_frontal_ankles_spring_back():
+    env = gym.make("bipeds/B3D8Link17DOF-Drop-v0", drop_height=2.0, vx_range=0.0, vy_range=0.0, vz_range=0.0,
+                   reset_noise_scale=0.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    q, qd = base._reading.q.copy(), np.zeros_like(base._reading.qd)
+    column = base.body.position_names.index("left_frontal_ankle")
+    q[column] = 0.3
+    base.body.set_state(q, qd)
+    angles = []
+    for _ in range(10):
+        obs, *_ = env.step(np.zeros(env.action_space.shape))
+        angles.append(obs[column])
+    env.close()
+    assert min(np.abs(angles)) < 0.1  # a 10 N m/rad spring on a 0.2 kg foot: back within a few steps

@@ -189,7 +189,7 @@ def _sweep_cells(seed: int) -> list[tuple[str, str, str, object, tuple]]:
             if task not in tasks or is_walk(body, task) != (title in WALK_SWEEPS):
                 continue  # a biped's incline is a walk: it has its own slope sweep
             if not callable(extra) and extra.get("contact_model") == "thesis" and is_spatial(body):
-                continue  # the thesis' pads are planar here
+                continue  # the spatial bodies' thesis pads are in the ground table; the sweep keeps to the planar
             for value in values:
                 kwargs = {**(extra(value) if callable(extra) else extra),
                           key: (value, value) if key.endswith("_range") else value}
@@ -218,8 +218,6 @@ def _ground_cells(seed: int, episodes: int) -> list[tuple[str, str, tuple]]:
     its thesis scenario."""
     out = []
     for body, task in JOBS:
-        if is_spatial(body):
-            continue  # the thesis' pads are planar here
         eid = env_id(body, task)
         named = ("thesis",) if "thesis" in named_scenarios(body, task) else ()
         for scenario in ("random", *named):

@@ -81,10 +81,13 @@ class Body:
 
         # actuated joints in the link table's order: torque-driven revolutes, then the extensions' servos
         spec = {j.name: j for j in self.model.joints}
+        spec = {j.name: j for j in self.model.joints}
         actuated = [j for j in self.model.body_joints if j.role == "extension" or (j.torque_limit > 0 and not j.passive)]
         self.torque_joint_names = tuple(j.name for j in actuated if j.role != "extension")
         self.servo_joint_names = tuple(j.name for j in actuated if j.role == "extension")
         self.passive_joint_names = tuple(j.name for j in self.model.body_joints if j.passive)
+        self.passive_joints = [self.joint_index[n] for n in self.passive_joint_names]
+        self.passive_stiffness = np.array([spec[n].stiffness for n in self.passive_joint_names])
         self.torque_joints = [self.joint_index[n] for n in self.torque_joint_names]
         self.servo_joints = [self.joint_index[n] for n in self.servo_joint_names]
         self.torque_limits = np.array([spec[n].torque_limit for n in self.torque_joint_names])
@@ -160,6 +163,11 @@ class Body:
         frames = TreeKinematics(self.model).frames({}, base)
         return {link.joint.name: frames[link.name][:3, :3] @ np.asarray(link.joint.axis, float)
                 for link in self.model.links if link.joint is not None and link.joint.movable}
+
+    def spring_torques(self) -> list[float]:
+        """The passive joints' spring torques now, -k q (their dampers are the URDF's joint damping)."""
+        states = self._joint_states(self.id, self.passive_joints)
+        return [-k * state[0] for k, state in zip(self.passive_stiffness, states)]
 
     # -- configuration -------------------------------------------------------
     def pose_vector(self, position, rotation: np.ndarray, joints: dict[str, float] | None = None) -> np.ndarray:
@@ -261,7 +269,10 @@ class Body:
                 forces[row, axis] += f_n * normal[axis] - f1 * d1[axis] - f2 * d2[axis]
         if thesis_pads is not None:
             forces[:] = 0.0
-            forces[:, [a, 2]] = thesis_pads.forces
+            if self.floating:
+                forces[:] = thesis_pads.forces
+            else:
+                forces[:, [a, 2]] = thesis_pads.forces
             contact = thesis_pads.contact.copy()
         return Reading(
             q=q, qd=qd,
