@@ -32,7 +32,7 @@ from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.spatial_balance import SpatialReference
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
-from bipeds.urdf.pinned import quaternion_matrix
+from bipeds.urdf.rotations import quaternion_matrix
 from bipeds.urdf.planar import PITCH_AXIS, planar_model
 
 

@@ -38,7 +38,8 @@ import scipy.linalg
 
 from bipeds.baselines.spatial_landing import FlightServo
 from bipeds.urdf.parameters import GRAVITY
-from bipeds.urdf.pinned import PinnedBody, PlaneModel, pinned_model, quaternion_matrix, rotation_vector
+from bipeds.urdf.pinned import PinnedBody, PlaneModel, pinned_model
+from bipeds.urdf.rotations import quaternion_matrix, quaternion_of
 
 BANDWIDTH = 5.0  # rad/s: errors weighed as the energy of motion at this frequency
 EFFORT_BANDWIDTH = 20.0  # rad/s: a torque weighed as the energy of the motion it drives at this frequency
@@ -189,7 +190,7 @@ class SpatialReference:
         turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])  # undo the stance's heading
         local = q.copy()
         local[:3] = turn @ (q[:3] - (*centre, 0.0))
-        local[3:7] = _quaternion(turn @ quaternion_matrix(q[3:7]))
+        local[3:7] = quaternion_of(turn @ quaternion_matrix(q[3:7]))
         delta = self.body.displacement(self._q0, local)
         nu = self.body.velocity(q, qd)
         N = self.model.null_space
@@ -231,9 +232,3 @@ class SpatialReference:
             return torques
         sent[:] = np.nan
         return np.where(self._flight_joints, self.flight.torques(q, qd), 0.0)
-
-
-def _quaternion(R):
-    from bipeds.urdf.physics import quaternion_of
-
-    return quaternion_of(R)

@@ -23,7 +23,8 @@ import numpy as np
 from bipeds.baselines.landing import touchdown_angle
 from bipeds.baselines.servo import DAMPING_CAP, STIFFNESS_CAP
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
-from bipeds.urdf.pinned import PinnedBody, quaternion_matrix
+from bipeds.urdf.pinned import PinnedBody
+from bipeds.urdf.rotations import quaternion_matrix
 
 FLIGHT_FREQUENCY = 15.0  # rad/s, the flight servos' natural frequency (the planar monopeds')
 FLIGHT_DAMPING = 0.8

@@ -12,7 +12,6 @@ floating one on PyBullet's free base.
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +21,7 @@ from bipeds.urdf.kinematics import PlanarKinematics, TreeKinematics
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import BodyParameters
 from bipeds.urdf.record import model_of
+from bipeds.urdf.rotations import quaternion_of
 
 CONTACT_DISTANCE = 1e-3  # m: a pad this close to the ground counts as touching
 CLEAR_HEIGHT = 1000.0  # m above the terrain: no contact pair survives there
@@ -285,20 +285,3 @@ class Body:
             com_3d=com, com_velocity_3d=com_velocity, pad_positions_3d=pads, pad_forces_3d=forces,
             body_rotation=body_rotation, body_rate=np.array(body_rate),
         )
-
-
-def quaternion_of(R: np.ndarray) -> np.ndarray:
-    """The unit quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
-    trace = R[0, 0] + R[1, 1] + R[2, 2]
-    if trace > 0.0:
-        s = 2.0 * math.sqrt(1.0 + trace)
-        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, s / 4.0]
-    else:
-        i = int(np.argmax(np.diag(R)))
-        j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * math.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
-        q = [0.0] * 4
-        q[i], q[j], q[k] = s / 4.0, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
-        q[3] = (R[k, j] - R[j, k]) / s
-    q = np.array(q)
-    return q / np.linalg.norm(q)

@@ -27,7 +27,6 @@ balances a spatial body by sagittal and frontal controllers acting independently
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,37 +37,11 @@ from bipeds.urdf.kinematics import TreeKinematics
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.record import model_of
+from bipeds.urdf.rotations import quaternion_matrix, quaternion_of, rotation_matrix, rotation_vector
 
 STEP = 1e-4  # rad or m: the central-difference step
 RANK_TOLERANCE = 1e-9
 MIRROR = np.diag([1.0, -1.0, 1.0])  # reflection of world vectors in the x-z plane
-
-
-def rotation_vector(R: np.ndarray) -> np.ndarray:
-    """The axis-angle vector of a rotation matrix (log map)."""
-    cosine = max(-1.0, min(1.0, (np.trace(R) - 1.0) / 2.0))
-    angle = math.acos(cosine)
-    skew = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    if angle < 1e-9:
-        return skew / 2.0
-    return angle / (2.0 * math.sin(angle)) * skew
-
-
-def rotation_matrix(v: np.ndarray) -> np.ndarray:
-    """The rotation of an axis-angle vector (exp map, Rodrigues)."""
-    angle = float(np.linalg.norm(v))
-    if angle < 1e-12:
-        return np.eye(3)
-    x, y, z = np.asarray(v) / angle
-    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * K @ K
-
-
-def quaternion_matrix(quaternion) -> np.ndarray:
-    x, y, z, w = quaternion
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
 @dataclass(frozen=True)
@@ -154,7 +127,7 @@ class PinnedBody:
         R = quaternion_matrix(q[3:7])
         out = q.copy()
         out[:3] = q[:3] + R @ delta[3:6]
-        out[3:7] = _quaternion(R @ rotation_matrix(delta[:3]))
+        out[3:7] = quaternion_of(R @ rotation_matrix(delta[:3]))
         out[FREE_BASE_POSITIONS + np.array(self.free, dtype=int)] += delta[FREE_BASE_VELOCITIES:]
         return out
 
@@ -180,7 +153,7 @@ class PinnedBody:
         pads' centres at z = 0 under the origin's vertical."""
         q = np.zeros(FREE_BASE_POSITIONS + len(self.joint_names))
         R = self.params.rest_rotation
-        q[3:7] = _quaternion(R)
+        q[3:7] = quaternion_of(R)
         q[:3] = R @ self.base_com
         pads = self.pads(q)
         q[:3] -= (pads[:, 0].mean(), pads[:, 1].mean(), pads[:, 2].min())
@@ -276,12 +249,6 @@ def _mirror_name(name: str) -> str:
         if name.startswith(side):
             return other + name[len(side):]
     return name
-
-
-def _quaternion(R: np.ndarray) -> np.ndarray:
-    from bipeds.urdf.physics import quaternion_of
-
-    return quaternion_of(R)
 
 
 def _plane(M, D, H, F, P, P_u, parity: float, driven: np.ndarray | None = None) -> PlaneModel:
