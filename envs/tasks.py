@@ -166,7 +166,6 @@ class Drop(Task):
     """Released in the air; lands and must hold a balanced posture (6.1)."""
 
     name = "drop"
-
     scenarios = ("random", "thesis", "still", "twisted")
 
     @classmethod
