@@ -304,8 +304,8 @@ class BipedEnv(gym.Env):
         # stay in view); a frontal body (its x the world's y) is seen from behind, a spatial one obliquely
         # from the front and above (CAMERA_SPATIAL_YAW, CAMERA_SPATIAL_PITCH), following its centre of mass
         com = self._reading.com_3d if self._reading is not None else np.zeros(3)
-        x = float(com[0])
-        frontal = self.params.plane == "frontal" if not self.body.floating else False
+        x = float(self._reading.com[0]) if self._reading is not None else 0.0  # along the body's plane
+        frontal = not self.body.floating and self.params.plane == "frontal"
         height = CAMERA_HEIGHT + (0.0 if frontal else self.terrain.height(x))
         target = [0.0, x, height] if frontal else [x, float(com[1]) if self.body.floating else 0.0, height]
         yaw = -90.0 if frontal else (CAMERA_SPATIAL_YAW if self.body.floating else 0.0)

@@ -224,3 +224,29 @@ def test_passive_frontal_ankles_spring_back():
         angles.append(obs[column])
     env.close()
     assert min(np.abs(angles)) < 0.1  # a 10 N m/rad spring on a 0.2 kg foot: back within a few steps
+
+
+@pytest.mark.parametrize("env_id, column", [("bipeds/BF2D3Link-Balance-v0", 0), ("bipeds/B3D5Link-Balance-v0", 0),
+                                            ("bipeds/B3D5Link-Balance-v0", 1)])
+def test_the_follow_camera_keeps_the_body_in_frame(env_id, column):
+    """Moved 1.5 m along its plane (a spatial body: along x or y), the body is drawn where it was: its pixels
+    are those that change when it is lifted out of the camera's view."""
+    env = gym.make(env_id, scenario="still", render_mode="rgb_array")
+    base = env.unwrapped
+    env.reset(seed=0)
+    q, qd = base._reading.q.copy(), np.zeros_like(base._reading.qd)
+    height = 2 if base.body.floating else 1  # the vertical coordinate of q
+    columns = []
+    for shift in (0.0, 1.5):
+        moved = q.copy()
+        moved[column] += shift
+        base.body.set_state(moved, qd)
+        base._reading = base.body.read(base.ground)  # the camera follows this reading
+        drawn = env.render().astype(float)
+        moved[height] += 100.0
+        base.body.set_state(moved, qd)
+        empty = env.render().astype(float)
+        mask = np.abs(drawn - empty).sum(axis=2) > 30
+        columns.append(np.flatnonzero(mask.any(axis=0)).mean())
+    env.close()
+    assert abs(columns[0] - columns[1]) < 0.05 * base.width
