@@ -7,9 +7,9 @@ reference policy is recorded; its actions are then replayed, interleaved, ``--re
 each (the median is printed) through:
 
 * ``env``: ``env.step`` (the observation, posture, reward and ``info``);
-* ``raw``: the same world stepped with bare PyBullet calls: the torques before each of the
-  ``frame_skip`` physics steps, then one read each of the joint states, the base state, the link
-  states (with velocities) and the contact points, the reads an env must make.
+* ``raw``: the same world stepped with bare PyBullet calls: the torques (and the passive joints'
+  springs) before each of the ``frame_skip`` physics steps, then one read each of the joint states,
+  the base state, the link states (with velocities) and the contact points, the reads an env must make.
 
 It prints steps/s, env / raw, the real-time factor (simulated s per wall s) of both, and that of
 the env with the reference policy computing its actions (``with policy``).  One process, one core.
@@ -63,6 +63,9 @@ def raw_seconds(env, actions: np.ndarray) -> float:
     for step in torques:
         for _ in range(env.frame_skip):
             client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=step)
+            if body.passive_joints:  # the passive ankles' springs, as the env applies them
+                client.setJointMotorControlArray(body.id, body.passive_joints, p.TORQUE_CONTROL,
+                                                 forces=body.spring_torques())
             client.stepSimulation()
         client.getJointStates(body.id, body.movable)
         client.getBasePositionAndOrientation(body.id)
