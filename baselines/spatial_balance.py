@@ -1,15 +1,14 @@
-"""The spatial bodies' reference policy: sagittal and frontal LQRs acting independently (5.11, 6.4).
+"""The spatial bodies' sagittal and frontal LQRs on their pinned model (5.11, 6.4).
 
 On the ground the body is balanced about its upright pose standing on all its
 pads by state feedback on the pinned model of :mod:`bipeds.urdf.pinned`: one
 steady-state LQR (5.2.1, ``control.dlqr`` at the control period) for the
 sagittal part of the model and one for the frontal part, each computed from
-that part's own linearisation, never copied.  A body with no frontal-plane
-joint (b3d-3link) has no frontal controller: its frontal motion is left to
-the ground, as in 6.4.1, where the thesis' sagittal LQR alone balances the
-symmetric drop (Table 6.22) and the twisted one (Table 6.23) while a larger
-twist, its projected centre of mass outside the feet, falls.  Modes neither
-input can reach (a point foot's yaw) are left out of the design.
+that part's own linearisation, never copied.  Modes no input can reach (a point
+foot's yaw) are left out of the design.  The pelvis-based bodies (b3d-8link,
+b3d-8link-17dof, b3d-10link) use both; the bodies with a planar twin use the
+frontal one beside the twin's sagittal controller
+(:mod:`bipeds.baselines.sagittal_twin`).
 
 The state is read from the observation relative to the stance: the feet's
 centre on the ground and, for a biped, the heading of the line between its
@@ -130,7 +129,7 @@ class SpatialReference:
         self._q0 = self.model.q0
         self._pads0 = self.body.pads(self._q0)
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
-        self.flight = FlightServo(self.body, self._q0, self.torque_joint_names, self.limits, dt)
+        self.flight = FlightServo(self.body, self._q0, self.torque_joint_names, dt)
         # each ankle and the pads of the foot it turns: the pinned model's ankle torque assumes a flat foot
         pads = [link.name for link in self.body.model.pads]
         self._ankles = [(row, np.array([k for k, pad in enumerate(pads) if pad.startswith(spec[name].name.split("ankle")[0])]))

@@ -34,10 +34,9 @@ MAX_LEG_ANGLE = 0.6  # rad a leg may be swung from vertical for a landing
 class FlightServo:
     """Joint goals and torques for the flight phase of one spatial body (see module docstring)."""
 
-    def __init__(self, body: PinnedBody, q0: np.ndarray, torque_joint_names, limits: np.ndarray, dt: float):
+    def __init__(self, body: PinnedBody, q0: np.ndarray, torque_joint_names, dt: float):
         self.body = body
         self.torque_joint_names = tuple(torque_joint_names)
-        self.limits = limits
         spec = {j.name: j for j in body.model.joints}
         names = body.joint_names
         self._column = {name: FREE_BASE_POSITIONS + names.index(name) for name in self.torque_joint_names}
