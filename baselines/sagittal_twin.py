@@ -32,7 +32,7 @@ from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.spatial_balance import SpatialReference
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
-from bipeds.urdf.rotations import quaternion_matrix
+from bipeds.urdf.rotations import quaternion_matrix, unturn, yaw_of
 from bipeds.urdf.planar import PITCH_AXIS, planar_model
 
 
@@ -95,9 +95,7 @@ class SagittalTwinReference:
         R = quaternion_matrix(q[3:7])
         lever = R @ self._base_com
         body = R @ self._rest.T
-        heading = math.atan2(body[1, 0], body[0, 0])
-        c, s = math.cos(heading), math.sin(heading)
-        turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        turn = unturn(yaw_of(body))
         hip = turn @ (q[:3] - lever)
         hip_velocity = turn @ (qd[:3] - np.cross(qd[3:6], lever))
         up, rate = turn @ body[:, 2], turn @ qd[3:6]

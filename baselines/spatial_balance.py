@@ -38,7 +38,7 @@ import scipy.linalg
 from bipeds.baselines.spatial_landing import FlightServo
 from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.pinned import PinnedBody, PlaneModel, pinned_model
-from bipeds.urdf.rotations import quaternion_matrix, quaternion_of
+from bipeds.urdf.rotations import quaternion_matrix, quaternion_of, unturn, yaw_of
 
 BANDWIDTH = 5.0  # rad/s: errors weighed as the energy of motion at this frequency
 EFFORT_BANDWIDTH = 20.0  # rad/s: a torque weighed as the energy of the motion it drives at this frequency
@@ -130,9 +130,10 @@ class SpatialReference:
         self._pads0 = self.body.pads(self._q0)
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
         self.flight = FlightServo(self.body, self._q0, self.torque_joint_names, dt)
-        # each ankle and the pads of the foot it turns: the pinned model's ankle torque assumes a flat foot
-        pads = [link.name for link in self.body.model.pads]
-        self._ankles = [(row, np.array([k for k, pad in enumerate(pads) if pad.startswith(spec[name].name.split("ankle")[0])]))
+        # each ankle and the pads of the foot it turns (its side's): the pinned model's ankle torque assumes a
+        # flat foot
+        side = {link.joint.name: link.side for link in self.body.model.links if link.joint is not None}
+        self._ankles = [(row, np.flatnonzero([pad.side == side[name] for pad in self.body.model.pads]))
                         for row, name in enumerate(self.torque_joint_names)
                         if spec[name].role == "ankle" and self._flight_joints[row]]
         self._balance_cap = BALANCE_TORQUE_CAP * self.body.kinematics.total_mass * GRAVITY * self.flight.leg_length
@@ -183,10 +184,8 @@ class SpatialReference:
             across = pads[self._left].mean(axis=0) - pads[~self._left].mean(axis=0)
             heading = math.atan2(-across[0], across[1])
         else:
-            R = quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T
-            heading = math.atan2(R[1, 0], R[0, 0])
-        c, s = math.cos(heading), math.sin(heading)
-        turn = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])  # undo the stance's heading
+            heading = yaw_of(quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T)
+        turn = unturn(heading)
         local = q.copy()
         local[:3] = turn @ (q[:3] - (*centre, 0.0))
         local[3:7] = quaternion_of(turn @ quaternion_matrix(q[3:7]))

@@ -41,21 +41,20 @@ class FlightServo:
         names = body.joint_names
         self._column = {name: FREE_BASE_POSITIONS + names.index(name) for name in self.torque_joint_names}
         frames = body.frames(q0)
-        child = {link.joint.name: link.name for link in body.model.links if link.joint is not None}
+        child = {link.joint.name: link for link in body.model.links if link.joint is not None}
         # each actuated joint's world axis upright: +-y turns in the sagittal plane, +-x in the frontal one
-        self._axis = {n: frames[child[n]][:3, :3] @ np.asarray(spec[n].axis, float) for n in self.torque_joint_names}
+        self._axis = body.kinematics.joint_axes(frames)
         self._role = {n: spec[n].role for n in self.torque_joint_names}
-        self._child = child
+        self._child = {n: link.name for n, link in child.items()}
         pads = body.pads(q0)
         com = body.kinematics.center_of_mass(frames)
         self.l_cg = float(com[2] - pads[:, 2].min())
         hips = [n for n in self.torque_joint_names if self._role[n] == "sagittal_hip"]
         self._hips = hips
-        self._hip_of = {}
-        for n in self.torque_joint_names:
-            side = spec[n].name.split("_")[0] if spec[n].name.startswith(("left_", "right_")) else ""
-            self._hip_of[n] = next((h for h in hips if h.startswith(side)), None)
-        hip_heights = [frames[child[h]][2, 3] for h in hips]
+        # the sagittal hip of each joint's leg (its link's side); none for a joint off the legs
+        self._hip_of = {n: next((h for h in hips if child[h].side == child[n].side), None)
+                        for n in self.torque_joint_names}
+        hip_heights = [frames[self._child[h]][2, 3] for h in hips]
         self.leg_length = float(np.mean(hip_heights) - pads[:, 2].min()) if hips else self.l_cg
         M = body.dynamics.mass_matrix(q0)
         inverse = np.linalg.inv(M)

@@ -23,6 +23,7 @@ from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS
 from bipeds.urdf.physics import Body
+from bipeds.urdf.rotations import yaw_of
 
 # the follow camera: its eye just above the ground under the body, so the ground is an edge the pads stand on,
 # looking up at a point CAMERA_HEIGHT above it from CAMERA_DISTANCE away (a 3 m body fills about half the frame)
@@ -371,5 +372,4 @@ class BipedEnv(gym.Env):
 def body_rpy(rotation: np.ndarray) -> tuple[float, float, float]:
     """Roll, pitch and yaw (rad; ``rotation`` = Rz(yaw) Ry(pitch) Rx(roll)) of the body link from upright."""
     pitch = math.asin(max(-1.0, min(1.0, -float(rotation[2, 0]))))
-    return (math.atan2(float(rotation[2, 1]), float(rotation[2, 2])), pitch,
-            math.atan2(float(rotation[1, 0]), float(rotation[0, 0])))
+    return math.atan2(float(rotation[2, 1]), float(rotation[2, 2])), pitch, yaw_of(rotation)

@@ -64,14 +64,18 @@ def assess(reading: Reading, body_goal: float = math.pi / 2) -> Posture:
     x, _ = reading.com.tolist()
     vx, vz = reading.com_velocity.tolist()
     upright = abs(float(reading.link_angles[0]) - body_goal)
-    if reading.touching_links:
-        reason = f"fall: {reading.touching_links[0]} touched the ground"
-    elif upright > FALL_ANGLE:
-        reason = "fall: body tipped past the fall angle"
-    else:
-        reason = None
     return Posture(upright, max(min(xs) - x, 0.0, x - max(xs)), math.hypot(vx, vz),
-                   abs(float(reading.link_rates[0])), any(contact), reason)
+                   abs(float(reading.link_rates[0])), any(contact), fall_reason(reading, upright))
+
+
+def fall_reason(reading: Reading, upright: float) -> str | None:
+    """Why the body has fallen (a non-pad link on the ground, or tipped ``upright`` rad past
+    ``FALL_ANGLE``), or ``None``."""
+    if reading.touching_links:
+        return f"fall: {reading.touching_links[0]} touched the ground"
+    if upright > FALL_ANGLE:
+        return "fall: body tipped past the fall angle"
+    return None
 
 
 def tilt(body_rotation: np.ndarray) -> float:
@@ -83,15 +87,9 @@ def _assess_spatial(reading: Reading) -> Posture:
     contact = reading.pad_contact
     points = reading.pad_positions_3d[contact if contact.any() else slice(None), :2]
     upright = tilt(reading.body_rotation)
-    if reading.touching_links:
-        reason = f"fall: {reading.touching_links[0]} touched the ground"
-    elif upright > FALL_ANGLE:
-        reason = "fall: body tipped past the fall angle"
-    else:
-        reason = None
     return Posture(upright, outside_support(reading.com_3d[:2], points),
                    float(np.linalg.norm(reading.com_velocity_3d)), float(np.linalg.norm(reading.body_rate)),
-                   bool(contact.any()), reason)
+                   bool(contact.any()), fall_reason(reading, upright))
 
 
 def outside_support(point: np.ndarray, pads: np.ndarray) -> float:

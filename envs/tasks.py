@@ -129,6 +129,14 @@ class Task:
     def initial_state(self, body, terrain, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
         raise NotImplementedError
 
+    @staticmethod
+    def _spatial_keywords(params, **given) -> None:
+        """Refuse a spatial body's keywords (given not ``None``) on a planar body."""
+        if isinstance(params, BodyParameters):
+            for name, value in given.items():
+                if value is not None:
+                    raise ValueError(f"{name} is a spatial body's keyword; {params.key} moves in one plane")
+
     def _perturbed_pose(self, body, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
         """A floating body upright with every joint and the base's roll, pitch and yaw perturbed by up to
         ``reset_noise_scale`` (rad), at rest."""
@@ -229,14 +237,6 @@ class Drop(Task):
         q = body.pose_vector(position, frame[:3, :3] @ body.params.rest_rotation.T, thesis.joints)
         return q, np.zeros(len(body.velocity_names))
 
-    @staticmethod
-    def _spatial_keywords(params, **given) -> None:
-        """Refuse a spatial body's keywords (given not ``None``) on a planar body."""
-        if isinstance(params, BodyParameters):
-            for name, value in given.items():
-                if value is not None:
-                    raise ValueError(f"{name} is a spatial body's keyword; {params.key} moves in one plane")
-
 
 class Incline(Drop):
     """A drop onto a slope (6.1: "dropping onto an inclined surface")."""
@@ -296,7 +296,7 @@ class Balance(Task):
                                  "use 'random' or 'still'")
             self.support = "double"
             return
-        Drop._spatial_keywords(params, push_direction_deg=self.push_direction_deg)
+        self._spatial_keywords(params, push_direction_deg=self.push_direction_deg)
         if not params.legs:
             if self.support is not None:
                 raise ValueError(f"support: {params.key} is a monoped (one foot); leave support unset")

@@ -17,17 +17,11 @@ def response_plot(trajectory, link_names, joint_names, pad_names, title: str, pa
     """Angles, angular velocities, joint torques and ground reaction forces over time."""
     t = np.asarray(trajectory.time)
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
-    panels = [
+    _plot_panels(axes, t, [
         (np.asarray(trajectory.link_angles), link_names, "absolute angle [rad]"),
         (np.asarray(trajectory.link_rates), link_names, "angular velocity [rad/s]"),
         (np.asarray(trajectory.torques), joint_names, "joint torque [N m]"),
-    ]
-    for ax, (data, names, label) in zip(axes, panels):
-        for k, name in enumerate(names):
-            ax.plot(t, data[:, k], label=name)
-        ax.set_ylabel(label)
-        ax.legend(loc="upper right", fontsize=8)
-        ax.grid(alpha=0.3)
+    ], fontsize=8)
     forces = np.asarray(trajectory.pad_forces)
     for k, pad in enumerate(pad_names):
         axes[3].plot(t, forces[:, k, 1], label=f"{pad} vertical")
@@ -37,12 +31,7 @@ def response_plot(trajectory, link_names, joint_names, pad_names, title: str, pa
     axes[3].legend(loc="upper right", fontsize=8)
     axes[3].grid(alpha=0.3)
     fig.suptitle(title)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def spatial_response_plot(trajectory, joint_names, pad_names, title: str, path: Path) -> Path:
@@ -50,18 +39,28 @@ def spatial_response_plot(trajectory, joint_names, pad_names, title: str, path: 
     the vertical ground reaction on each pad."""
     t = np.asarray(trajectory.time)
     fig, axes = plt.subplots(4, 1, figsize=(8, 10), sharex=True)
-    panels = [(np.asarray(trajectory.body_rpy), ("roll", "pitch", "yaw"), "body link [rad]"),
-              (np.asarray(trajectory.joint_angles), joint_names, "joint angle [rad]"),
-              (np.asarray(trajectory.torques), joint_names, "joint torque [N m]"),
-              (np.asarray(trajectory.pad_forces)[:, :, 2], pad_names, "vertical ground reaction [N]")]
+    _plot_panels(axes, t, [(np.asarray(trajectory.body_rpy), ("roll", "pitch", "yaw"), "body link [rad]"),
+                           (np.asarray(trajectory.joint_angles), joint_names, "joint angle [rad]"),
+                           (np.asarray(trajectory.torques), joint_names, "joint torque [N m]"),
+                           (np.asarray(trajectory.pad_forces)[:, :, 2], pad_names, "vertical ground reaction [N]")],
+                 fontsize=7, ncol=2)
+    axes[3].set_xlabel("time [s]")
+    fig.suptitle(title)
+    return _save(fig, path)
+
+
+def _plot_panels(axes, t, panels, fontsize: int, ncol: int = 1) -> None:
+    """One panel per (data, names, label): a line per name over time ``t``."""
     for ax, (data, names, label) in zip(axes, panels):
         for k, name in enumerate(names):
             ax.plot(t, data[:, k], label=name)
         ax.set_ylabel(label)
-        ax.legend(loc="upper right", fontsize=7, ncol=2)
+        ax.legend(loc="upper right", fontsize=fontsize, ncol=ncol)
         ax.grid(alpha=0.3)
-    axes[3].set_xlabel("time [s]")
-    fig.suptitle(title)
+
+
+def _save(fig, path: Path) -> Path:
+    """Lay out, write and close a figure."""
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -85,11 +84,7 @@ def ground_trace(trajectory, pad_names, title: str, path: Path) -> Path:
     ax.legend(loc="best", fontsize=7)
     ax.grid(alpha=0.3)
     ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def image_strip(frames, times, path: Path, count: int = 6, span: float = 0.4) -> Path:

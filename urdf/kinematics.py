@@ -79,6 +79,11 @@ class TreeKinematics:
         """The composite centre of mass (world, m) of a pose's ``frames``."""
         return sum(m * (frames[name] @ com)[:3] for name, m, com in self._masses) / self.total_mass
 
+    def joint_axes(self, frames: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The world axis of every movable joint in a pose's ``frames``."""
+        return {link.joint.name: frames[link.name][:3, :3] @ np.asarray(link.joint.axis, float)
+                for link in self.model.links if link.joint is not None and link.joint.movable}
+
     def pad_positions(self, frames: dict[str, np.ndarray]) -> np.ndarray:
         """World centre of each pad (the model's pad order), one row each."""
         return np.array([frames[pad.name][:3, 3] for pad in self.model.pads])

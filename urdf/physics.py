@@ -147,22 +147,21 @@ class Body:
         self._angle_map[:, ~self.revolute_mask] = 0.0
         self.kinematics = PlanarKinematics(params, self.joint_names)
 
-    def _upright_rotation(self) -> np.ndarray:
-        """The body link's world orientation with every joint at zero and a floating base turned by its
-        table's rest rotation (:attr:`~bipeds.urdf.dh.SpatialBody.rest_rotation`): the body upright."""
+    def _rest_frames(self) -> dict[str, np.ndarray]:
+        """Every link's world frame with every joint at zero and a floating base turned by its table's rest
+        rotation (:attr:`~bipeds.urdf.dh.SpatialBody.rest_rotation`): the body upright at rest."""
         base = np.eye(4)
         if self.floating:
             base[:3, :3] = self.params.rest_rotation
-        return TreeKinematics(self.model).frames({}, base)[self.body_link_name][:3, :3]
+        return TreeKinematics(self.model).frames({}, base)
+
+    def _upright_rotation(self) -> np.ndarray:
+        """The body link's world orientation upright at rest."""
+        return self._rest_frames()[self.body_link_name][:3, :3]
 
     def joint_axes(self) -> dict[str, np.ndarray]:
-        """The world axis of every movable joint with the body upright at rest (joints at zero)."""
-        base = np.eye(4)
-        if self.floating:
-            base[:3, :3] = self.params.rest_rotation
-        frames = TreeKinematics(self.model).frames({}, base)
-        return {link.joint.name: frames[link.name][:3, :3] @ np.asarray(link.joint.axis, float)
-                for link in self.model.links if link.joint is not None and link.joint.movable}
+        """The world axis of every movable joint with the body upright at rest."""
+        return TreeKinematics(self.model).joint_axes(self._rest_frames())
 
     def spring_torques(self) -> list[float]:
         """The passive joints' spring torques now, -k q (their dampers are the URDF's joint damping)."""

@@ -119,8 +119,7 @@ class PinnedBody:
         return self.kinematics.frames(dict(zip(self.joint_names, q[FREE_BASE_POSITIONS:])), base)
 
     def pads(self, q: np.ndarray) -> np.ndarray:
-        frames = self.frames(q)
-        return np.array([frames[name][:3, 3] for name in self.pad_names])
+        return self.kinematics.pad_positions(self.frames(q))
 
     def moved(self, q: np.ndarray, delta: np.ndarray) -> np.ndarray:
         """``q`` displaced by ``delta`` (nu coordinates: base rotation, base translation, free joints)."""
@@ -211,11 +210,7 @@ class PinnedBody:
         """For each joint of ``names``: its mirror image's index in ``names`` and the sign that maps a
         turn of the one onto a turn of the other (world axes at the rest pose; an axis is a
         pseudovector, so it reflects as ``-MIRROR a``)."""
-        q = self.standing()
-        frames = self.frames(q)
-        spec = {j.name: j for j in self.model.joints}
-        child = {link.joint.name: link.name for link in self.model.links if link.joint is not None}
-        axes = {name: frames[child[name]][:3, :3] @ np.asarray(spec[name].axis, float) for name in names}
+        axes = self.kinematics.joint_axes(self.frames(self.standing()))
         out = []
         for name in names:
             partner = _mirror_name(name)

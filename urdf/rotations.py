@@ -49,3 +49,14 @@ def quaternion_of(R: np.ndarray) -> np.ndarray:
         q[3] = (R[k, j] - R[j, k]) / s
     q = np.array(q)
     return q / np.linalg.norm(q)
+
+
+def yaw_of(R: np.ndarray) -> float:
+    """The yaw (rad, about world z) of R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    return math.atan2(float(R[1, 0]), float(R[0, 0]))
+
+
+def unturn(yaw: float) -> np.ndarray:
+    """Rz(-yaw): world vectors seen from a frame turned by ``yaw`` about z."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
