@@ -146,7 +146,9 @@ class BipedEnv(gym.Env):
         self._client = bullet_client.BulletClient(p.GUI if render_mode == "human" else p.DIRECT)
         client = self._client
         client.setGravity(0.0, 0.0, -GRAVITY)
-        client.setPhysicsEngineParameter(fixedTimeStep=physics_dt, numSubSteps=0)
+        # sorted contact pairs: the solver's order must not depend on the broadphase's history (a reset after
+        # other episodes would otherwise step differently from a fresh env's)
+        client.setPhysicsEngineParameter(fixedTimeStep=physics_dt, numSubSteps=0, deterministicOverlappingPairs=1)
         self.ground = self.terrain.build(client)
         self.body = self._load_body(client, link_masses or link_lengths)
         for link in [-1, *self.body.link_index.values()]:  # no drag: PyBullet's default damps every link

@@ -85,35 +85,38 @@ def tilt(body_rotation: np.ndarray) -> float:
 
 def _assess_spatial(reading: Reading) -> Posture:
     contact = reading.pad_contact
-    points = reading.pad_positions_3d[contact if contact.any() else slice(None), :2]
+    pads = reading.pad_positions_3d.tolist()
+    points = [pad for pad, touching in zip(pads, contact.tolist()) if touching] or pads
     upright = tilt(reading.body_rotation)
-    return Posture(upright, outside_support(reading.com_3d[:2], points),
+    return Posture(upright, outside_support(reading.com_3d, points),
                    float(np.linalg.norm(reading.com_velocity_3d)), float(np.linalg.norm(reading.body_rate)),
                    bool(contact.any()), fall_reason(reading, upright))
 
 
-def outside_support(point: np.ndarray, pads: np.ndarray) -> float:
-    """How far (m) ``point`` lies outside the convex hull of ``pads`` on the ground plane (0 inside)."""
-    hull = _convex_hull(pads)
+def outside_support(point, pads) -> float:
+    """How far (m) ``point`` (x, y) lies outside the convex hull of ``pads`` (rows of x, y) on the ground
+    plane (0 inside).  Plain floats: a handful of points costs less this way than through numpy."""
+    x, y = float(point[0]), float(point[1])
+    hull = _convex_hull([(float(a), float(b)) for a, b, *_ in pads])
     if len(hull) == 1:
-        return float(np.linalg.norm(point - hull[0]))
+        return math.hypot(x - hull[0][0], y - hull[0][1])
     inside = len(hull) > 2
     nearest = math.inf
-    for a, b in zip(hull, np.roll(hull, -1, axis=0)):
-        edge, offset = b - a, point - a
-        if inside and edge[0] * offset[1] - edge[1] * offset[0] < 0.0:  # right of a counter-clockwise edge
+    for (ax, ay), (bx, by) in zip(hull, hull[1:] + hull[:1]):
+        ex, ey, ox, oy = bx - ax, by - ay, x - ax, y - ay
+        if inside and ex * oy - ey * ox < 0.0:  # right of a counter-clockwise edge
             inside = False
-        along = min(max(float(offset @ edge) / max(float(edge @ edge), 1e-18), 0.0), 1.0)
-        nearest = min(nearest, float(np.linalg.norm(offset - along * edge)))
+        along = min(max((ox * ex + oy * ey) / max(ex * ex + ey * ey, 1e-18), 0.0), 1.0)
+        nearest = min(nearest, math.hypot(ox - along * ex, oy - along * ey))
     return 0.0 if inside else nearest
 
 
-def _convex_hull(points: np.ndarray) -> np.ndarray:
+def _convex_hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
     """The convex hull of a few 2D points, counter-clockwise (Andrew's monotone chain); one or two
     points where they are all one point or on one line."""
-    order = sorted(set(map(tuple, np.round(points, 9).tolist())))
+    order = sorted({(round(x, 9), round(y, 9)) for x, y in points})
     if len(order) <= 2:
-        return np.array(order)
+        return order
 
     def half(sequence):
         chain = []
@@ -125,4 +128,4 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
         return chain[:-1]
 
     hull = half(order) + half(order[::-1])
-    return np.array(hull if len(hull) > 2 else [order[0], order[-1]])
+    return hull if len(hull) > 2 else [order[0], order[-1]]

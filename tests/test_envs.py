@@ -102,6 +102,31 @@ def test_an_episode_ending_on_the_ground_does_not_leak(env_id):
         reused.close()
 
 
+def zero_action_steps(env, seed, steps):
+    env.reset(seed=seed)
+    return np.array([env.step(np.zeros(env.action_space.shape, np.float32))[0] for _ in range(steps)])
+
+
+@pytest.mark.parametrize("env_id", ["bipeds/B3D8Link-Balance-v0", "bipeds/B3D8Link17DOF-Balance-v0"])
+def test_random_histories_do_not_change_the_next_episode(env_id):
+    """The contact solver's order does not depend on the episodes before: after random flailing of
+    different lengths, a seeded reset steps exactly as a fresh env does (PyBullet's broadphase keeps
+    its pairs in an order set by its history unless they are sorted)."""
+    fresh, reused = gym.make(env_id).unwrapped, gym.make(env_id).unwrapped
+    try:
+        expected = zero_action_steps(fresh, 123, 3)
+        for history in range(8, 20):
+            rng = np.random.default_rng(history)
+            reused.reset(seed=history)
+            for _ in range(int(rng.integers(1, 200))):
+                if reused.step(rng.uniform(-0.1, 0.1, reused.action_space.shape).astype(np.float32))[2]:
+                    break
+            np.testing.assert_array_equal(zero_action_steps(reused, 123, 3), expected, err_msg=f"history {history}")
+    finally:
+        fresh.close()
+        reused.close()
+
+
 @pytest.mark.parametrize("env_id", ["bipeds/M2D2Link-Drop-v0", "bipeds/M2D4Link-Balance-v0"])
 def test_reward_terms_sum_to_the_reward_and_lie_in_unit_interval(env_id):
     env = gym.make(env_id)
