@@ -2,9 +2,10 @@
 
     python benchmarks/spatial_rate.py [--steps 1200] [--repeats 5] [--match B3D10Link]
 
-For each spatial body, one episode of ``<Body>-Balance-v0`` (scenario ``still``) under the
-reference policy is recorded; its actions are then replayed, interleaved, ``--repeats`` times
-each (the median is printed) through:
+For each spatial body, ``--steps`` control steps of ``<Body>-Balance-v0`` (scenario ``still``,
+episodes from seed 0 up to the time limit) under the reference policy are recorded; their actions
+are then replayed from the same resets (untimed), interleaved, ``--repeats`` times each (the median
+is printed) through:
 
 * ``env``: ``env.step`` (the observation, posture, reward and ``info``);
 * ``raw``: the same world stepped with bare PyBullet calls: the torques (and the passive joints'
@@ -32,56 +33,68 @@ from bipeds.envs.registry import registered_ids
 SPATIAL = [i for i in registered_ids() if "3D" in i and i.endswith("-Balance-v0")]
 
 
-def recorded_actions(env_id: str, steps: int) -> np.ndarray:
+def recorded_actions(env_id: str, steps: int) -> list[np.ndarray]:
+    """The reference policy's actions over ``steps`` control steps, an array per episode (from seed 0)."""
     env = gym.make(env_id, scenario="still")
     policy = reference_policy(env)
     obs, _ = env.reset(seed=0)
-    actions = []
+    episodes, actions = [], []
     for _ in range(steps):
         action, _ = policy.predict(obs)
         actions.append(action)
         obs, _, terminated, truncated, _ = env.step(action)
         if terminated or truncated:
-            obs, _ = env.reset(seed=0)
+            episodes.append(np.array(actions, np.float32))
+            obs, actions = env.reset(seed=0)[0], []
+            policy.reset()
     env.close()
-    return np.array(actions, np.float32)
+    return episodes + ([np.array(actions, np.float32)] if actions else [])
 
 
-def env_seconds(env, actions: np.ndarray) -> float:
-    env.reset(seed=0)
-    start = time.perf_counter()
-    for action in actions:
-        env.step(action)
-    return time.perf_counter() - start
+def env_seconds(env, episodes: list[np.ndarray]) -> float:
+    total = 0.0
+    for actions in episodes:
+        env.reset(seed=0)
+        start = time.perf_counter()
+        for action in actions:
+            env.step(action)
+        total += time.perf_counter() - start
+    return total
 
 
-def raw_seconds(env, actions: np.ndarray) -> float:
-    env.reset(seed=0)
+def raw_seconds(env, episodes: list[np.ndarray]) -> float:
     client, body = env._client, env.body
-    torques = (actions[:, : len(body.torque_joints)] * body.torque_limits).tolist()
-    start = time.perf_counter()
-    for step in torques:
-        for _ in range(env.frame_skip):
-            client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=step)
-            if body.passive_joints:  # the passive ankles' springs, as the env applies them
-                client.setJointMotorControlArray(body.id, body.passive_joints, p.TORQUE_CONTROL,
-                                                 forces=body.spring_torques())
-            client.stepSimulation()
-        client.getJointStates(body.id, body.movable)
-        client.getBasePositionAndOrientation(body.id)
-        client.getBaseVelocity(body.id)
-        client.getLinkStates(body.id, body._read_links, computeLinkVelocity=1)
-        client.getContactPoints(bodyA=body.id, bodyB=env.ground)
-    return time.perf_counter() - start
+    total = 0.0
+    for actions in episodes:
+        env.reset(seed=0)
+        torques = (actions[:, : len(body.torque_joints)] * body.torque_limits).tolist()
+        start = time.perf_counter()
+        for step in torques:
+            for _ in range(env.frame_skip):
+                client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=step)
+                if body.passive_joints:  # the passive ankles' springs, as the env applies them
+                    client.setJointMotorControlArray(body.id, body.passive_joints, p.TORQUE_CONTROL,
+                                                     forces=body.spring_torques())
+                client.stepSimulation()
+            client.getJointStates(body.id, body.movable)
+            client.getBasePositionAndOrientation(body.id)
+            client.getBaseVelocity(body.id)
+            client.getLinkStates(body.id, body._read_links, computeLinkVelocity=1)
+            client.getContactPoints(bodyA=body.id, bodyB=env.ground)
+        total += time.perf_counter() - start
+    return total
 
 
-def policy_seconds(env, policy, steps: int) -> float:
-    obs, _ = env.reset(seed=0)
-    policy.reset()
-    start = time.perf_counter()
-    for _ in range(steps):
-        obs, *_ = env.step(policy.predict(obs)[0])
-    return time.perf_counter() - start
+def policy_seconds(env, policy, episodes: list[np.ndarray]) -> float:
+    total = 0.0
+    for actions in episodes:
+        obs, _ = env.reset(seed=0)
+        policy.reset()
+        start = time.perf_counter()
+        for _ in actions:
+            obs, *_ = env.step(policy.predict(obs)[0])
+        total += time.perf_counter() - start
+    return total
 
 
 def main(argv=None) -> None:
@@ -93,14 +106,14 @@ def main(argv=None) -> None:
     print(f"{'id':32s} {'DOF':>4s} {'env/s':>8s} {'raw/s':>8s} {'env/raw':>8s} {'env RTF':>8s} {'raw RTF':>8s} "
           f"{'with policy':>12s}")
     for env_id in [i for i in SPATIAL if args.match in i]:
-        actions = recorded_actions(env_id, args.steps)
+        episodes = recorded_actions(env_id, args.steps)
         env = gym.make(env_id, scenario="still").unwrapped
         policy = reference_policy(env)
         runs = {"env": [], "raw": [], "policy": []}
         for _ in range(args.repeats):
-            runs["env"].append(env_seconds(env, actions))
-            runs["raw"].append(raw_seconds(env, actions))
-            runs["policy"].append(policy_seconds(env, policy, args.steps))
+            runs["env"].append(env_seconds(env, episodes))
+            runs["raw"].append(raw_seconds(env, episodes))
+            runs["policy"].append(policy_seconds(env, policy, episodes))
         simulated = args.steps * env.dt
         env_s, raw_s, policy_s = (statistics.median(runs[k]) for k in ("env", "raw", "policy"))
         dof = 6 + len(env.body.movable)

@@ -84,13 +84,14 @@ def tilt(body_rotation: np.ndarray) -> float:
 
 
 def _assess_spatial(reading: Reading) -> Posture:
-    contact = reading.pad_contact
+    contact = reading.pad_contact.tolist()
     pads = reading.pad_positions_3d.tolist()
-    points = [pad for pad, touching in zip(pads, contact.tolist()) if touching] or pads
+    points = [pad for pad, touching in zip(pads, contact) if touching] or pads
     upright = tilt(reading.body_rotation)
-    return Posture(upright, outside_support(reading.com_3d, points),
-                   float(np.linalg.norm(reading.com_velocity_3d)), float(np.linalg.norm(reading.body_rate)),
-                   bool(contact.any()), fall_reason(reading, upright))
+    vx, vy, vz = reading.com_velocity_3d.tolist()
+    wx, wy, wz = reading.body_rate.tolist()
+    return Posture(upright, outside_support(reading.com_3d, points), math.sqrt(vx * vx + vy * vy + vz * vz),
+                   math.sqrt(wx * wx + wy * wy + wz * wz), any(contact), fall_reason(reading, upright))
 
 
 def outside_support(point, pads) -> float:
@@ -114,18 +115,21 @@ def outside_support(point, pads) -> float:
 def _convex_hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
     """The convex hull of a few 2D points, counter-clockwise (Andrew's monotone chain); one or two
     points where they are all one point or on one line."""
-    order = sorted({(round(x, 9), round(y, 9)) for x, y in points})
-    if len(order) <= 2:
-        return order
+    order = sorted(points)
 
     def half(sequence):
         chain = []
         for p in sequence:
-            while len(chain) >= 2 and ((chain[-1][0] - chain[-2][0]) * (p[1] - chain[-2][1])
-                                       - (chain[-1][1] - chain[-2][1]) * (p[0] - chain[-2][0])) <= 0.0:
+            px, py = p
+            while len(chain) >= 2:
+                (ax, ay), (bx, by) = chain[-2], chain[-1]
+                if (bx - ax) * (py - ay) - (by - ay) * (px - ax) > 0.0:  # a left turn: b stays
+                    break
                 chain.pop()
             chain.append(p)
         return chain[:-1]
 
     hull = half(order) + half(order[::-1])
-    return hull if len(hull) > 2 else [order[0], order[-1]]
+    if len(hull) > 2:
+        return hull
+    return [order[0]] if order[0] == order[-1] else [order[0], order[-1]]

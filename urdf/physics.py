@@ -27,9 +27,10 @@ CONTACT_DISTANCE = 1e-3  # m: a pad this close to the ground counts as touching
 CLEAR_HEIGHT = 1000.0  # m above the terrain: no contact pair survives there
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Reading:
-    """Everything measured about the body after one control step.
+    """Everything measured about the body after one control step (read-only by convention: a frozen
+    dataclass's construction would cost a fifth of the reading's own Python time).
 
     ``q`` / ``qd``: the generalised positions and rates (a floating body's start with its base:
     position, quaternion x, y, z, w; linear then angular velocity).  The ``*_3d`` readings are
@@ -95,6 +96,7 @@ class Body:
         self.pad_names = tuple(link.name for link in self.model.pads)
         self.pad_radii = np.array([link.collisions[0].size[0] for link in self.model.pads])
         self.plane_axis = 1 if self.model.mount == "frontal" else 0  # the world axis the plane's x runs along
+        self._plane = slice(1, 3) if self.plane_axis else slice(0, 3, 2)  # a world 3-vector's (plane x, z)
         self.pad_links = [self.link_index[n] for n in self.pad_names]
         # a floating body's base carries mass and is read from its own state; a planar mount's world is massless
         massive = [link for link in self.model.links if link.inertial is not None and link.inertial.mass > 0.0]
@@ -227,8 +229,6 @@ class Body:
         """Measure the body now (one call each for joints, links and contacts); the pad forces and
         contacts come from ``thesis_pads`` (a :class:`~bipeds.envs.contact.ThesisPads`) when given."""
         states = self._joint_states(self.id, self.movable)
-        q = np.array([s[0] for s in states])
-        qd = np.array([s[1] for s in states])
         links = self._link_states(self.id, self._read_links, computeLinkVelocity=1)
         n = len(self._mass_links)
         centres = [links[k][0] for k in range(n)]
@@ -236,10 +236,12 @@ class Body:
         if self.floating:
             position, orientation = self._base_state(self.id)  # the base's centre of mass
             linear, angular = self._base_velocity(self.id)
-            q = np.concatenate([position, orientation, q])
-            qd = np.concatenate([linear, angular, qd])
+            q = np.array([*position, *orientation, *(s[0] for s in states)])
+            qd = np.array([*linear, *angular, *(s[1] for s in states)])
             if self._base_massive:
                 centres, velocities = [position, *centres], [linear, *velocities]
+        else:
+            q, qd = np.array([s[0] for s in states]), np.array([s[1] for s in states])
         if self._body_row is None:
             body_orientation, body_rate = orientation, angular
         else:
@@ -248,10 +250,10 @@ class Body:
         com = self._mass_fractions @ np.array(centres)
         com_velocity = self._mass_fractions @ np.array(velocities)
         pads = np.array([links[k][0] for k in range(n, len(links))])
-        a = self.plane_axis
+        plane = self._plane
 
-        forces = np.zeros((len(self.pad_links), 3))
-        contact = np.zeros(len(self.pad_links), dtype=bool)
+        forces = [[0.0, 0.0, 0.0] for _ in self.pad_links]
+        contact = [False] * len(self.pad_links)
         touching = []
         for point in self._contact_points(bodyA=self.id, bodyB=ground_id):
             if point[8] > CONTACT_DISTANCE:
@@ -262,23 +264,25 @@ class Body:
                 continue
             contact[row] = True
             # PyBullet reports friction as the force on B along its directions
-            normal, f_n = point[7], point[9]
-            f1, d1, f2, d2 = point[10], point[11], point[12], point[13]
-            for axis in range(3):
-                forces[row, axis] += f_n * normal[axis] - f1 * d1[axis] - f2 * d2[axis]
+            (nx, ny, nz), _, f_n, f1, (ax, ay, az), f2, (bx, by, bz) = point[7:14]
+            force = forces[row]
+            force[0] += f_n * nx - f1 * ax - f2 * bx
+            force[1] += f_n * ny - f1 * ay - f2 * by
+            force[2] += f_n * nz - f1 * az - f2 * bz
+        forces, contact = np.array(forces), np.array(contact)
         if thesis_pads is not None:
             forces[:] = 0.0
             if self.floating:
                 forces[:] = thesis_pads.forces
             else:
-                forces[:, [a, 2]] = thesis_pads.forces
+                forces[:, plane] = thesis_pads.forces
             contact = thesis_pads.contact.copy()
         return Reading(
             q=q, qd=qd,
             link_angles=self._angle_offset + self._angle_map @ q if self.kinematics else self._angle_offset,
             link_rates=self._angle_map @ qd if self.kinematics else self._angle_offset,
-            com=com[[a, 2]], com_velocity=com_velocity[[a, 2]],
-            pad_positions=pads[:, [a, 2]], pad_forces=forces[:, [a, 2]],
+            com=com[plane], com_velocity=com_velocity[plane],
+            pad_positions=pads[:, plane], pad_forces=forces[:, plane],
             pad_contact=contact,
             touching_links=tuple(touching),
             com_3d=com, com_velocity_3d=com_velocity, pad_positions_3d=pads, pad_forces_3d=forces,
