@@ -81,7 +81,9 @@ class BipedEnv(gym.Env):
     ground, or the body tips past ``posture.FALL_ANGLE``) unless
     ``terminate_when_fallen=False``, and always on a physics blow-up (a
     non-finite state or a joint faster than ``MAX_RATE``); ``info`` then holds
-    ``termination_reason``.  ``truncated`` is the registered time limit only.
+    ``termination_reason``.  The observation of a terminal step is the state
+    reached (after a non-finite one, the last finite state), its reward 0 on a
+    blow-up.  ``truncated`` is the registered time limit only.
 
     **Info**: ``balanced`` (balanced and still now) and ``is_success``
     (balanced without a break for ``posture.SETTLE_TIME``; see
@@ -178,6 +180,7 @@ class BipedEnv(gym.Env):
         self._set_motors = functools.partial(p.setJointMotorControlArray, physicsClientId=client._client)
         self._step_simulation = functools.partial(p.stepSimulation, physicsClientId=client._client)
         self._reading = None
+        self._last_observation = None
         self._balanced_steps = 0
         self.time = 0.0
 
@@ -238,7 +241,8 @@ class BipedEnv(gym.Env):
         self._count_balanced(state)
         self.task.start(self._reading)
         extras = self.task.measure(self._reading, state, self.time)
-        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
+        self._last_observation = self._observation()
+        return self._last_observation, self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
 
     def step(self, action):
         action = self._check_action(action)
@@ -269,7 +273,8 @@ class BipedEnv(gym.Env):
         self.time += self.dt
         reading = self._reading = body.read(self.ground, self._pads)
 
-        if not (np.abs(reading.qd).max() <= MAX_RATE and np.isfinite(reading.q).all()):  # NaN fails both
+        finite = bool(np.isfinite(reading.q).all() and np.isfinite(reading.qd).all())
+        if not (finite and np.abs(reading.qd).max() <= MAX_RATE):
             reason = "physics blow-up: non-finite or runaway joint state"
             state = None
             weighted = dict.fromkeys(self.reward_weights, 0.0)
@@ -285,7 +290,9 @@ class BipedEnv(gym.Env):
         if reason is not None:
             info["termination_reason"] = reason
             info["is_success"] = False
-        observation = self._observation() if state is not None else np.zeros(self.observation_space.shape, np.float32)
+        if finite:  # the state reached, a runaway one included; a non-finite one leaves the last finite state
+            self._last_observation = self._observation()
+        observation = self._last_observation if finite else self._last_observation.copy()
         if self.render_mode == "human":
             self.render()
         return observation, float(sum(weighted.values())), reason is not None, False, info

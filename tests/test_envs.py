@@ -249,8 +249,13 @@ def test_physics_blow_up_ends_the_episode_with_a_reason():
         env.reset(seed=0)
         base = env.unwrapped
         base.body.set_state(np.array([0.0, 2.0, 0.0, 0.0, 0.0]), np.full(5, 150.0))
-        _, reward, terminated, _, info = env.step(np.zeros(2))
+        observation, reward, terminated, _, info = env.step(np.zeros(2))
         assert terminated and info["termination_reason"].startswith("physics blow-up") and reward == 0.0
+        # the terminal observation is the state reached (Gymnasium's terminal step), not a placeholder
+        reading = base._reading
+        np.testing.assert_array_equal(observation, np.concatenate([reading.q, reading.qd, reading.pad_contact])
+                                      .astype(np.float32))
+        assert np.isfinite(observation).all() and np.abs(observation[5:10]).max() > 99.0
     finally:
         env.close()
 
