@@ -5,8 +5,8 @@ The thesis balanced b3d-3link with "the same sagittal plane controller as the
 independently (5.11).  Here:
 
 * **Sagittal**: the spatial body is seen in the vertical plane along its heading
-  (the hip's x and z, the body link's pitch, the sagittal joints, the pads'
-  contacts); the planar twin's reference policy acts on that projection (a
+  (in flight, the heading it left the ground with; the hip's x and z, the body
+  link's pitch, the sagittal joints, the pads' contacts); the planar twin's reference policy acts on that projection (a
   monoped's landing and pinned-foot LQR, :mod:`bipeds.baselines.monoped`; a biped's
   virtual leg, :mod:`bipeds.baselines.biped_balance`) and its torques drive the
   spatial body's sagittal joints.  The twin's link table is the spatial body's own
@@ -77,25 +77,31 @@ class SagittalTwinReference:
             self.frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
                                              self._limits, base.dt, frontal_only=True)
         self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if self.frontal else "")
+        self._headings = []  # per environment, the held flight heading (flight_headings)
 
     @classmethod
     def for_env(cls, env) -> "SagittalTwinReference":
         return cls(env)
 
     def reset(self) -> None:
+        self._headings = []
         self.planar.reset()
         if self.frontal is not None:
             self.frontal.reset()
 
-    def projection(self, obs: np.ndarray) -> np.ndarray:
-        """The planar twin's observation of the spatial body's sagittal plane: the vertical plane along its
-        heading (its yaw)."""
+    def heading(self, obs: np.ndarray) -> float:
+        """The yaw (rad) of the spatial body's body link."""
+        return yaw_of(quaternion_matrix(obs[3:7]) @ self._rest.T)
+
+    def projection(self, obs: np.ndarray, heading: float | None = None) -> np.ndarray:
+        """The planar twin's observation of the spatial body's sagittal plane: the vertical plane along
+        ``heading`` (default: the body's own, :meth:`heading`)."""
         q, qd = obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd]
         contact = obs[self._n_q + self._n_qd:]
         R = quaternion_matrix(q[3:7])
         lever = R @ self._base_com
         body = R @ self._rest.T
-        turn = unturn(yaw_of(body))
+        turn = unturn(yaw_of(body) if heading is None else heading)
         hip = turn @ (q[:3] - lever)
         hip_velocity = turn @ (qd[:3] - np.cross(qd[3:6], lever))
         up, rate = turn @ body[:, 2], turn @ qd[3:6]
@@ -110,10 +116,27 @@ class SagittalTwinReference:
         return np.concatenate([[positions[j] for j in self._planar_joints],
                                [velocities[j] for j in self._planar_joints], contact])
 
+    def flight_headings(self, batch: np.ndarray, episode_start=None) -> list[float | None]:
+        """Per environment, the sagittal plane's heading: in flight the body's heading when it left the
+        ground (held: the torso yaws in reaction to the legs' swing, and a plane turning with it moved the
+        5.6.2 goals and so the swing that turned it, until the joints ran away), on the ground ``None``
+        (the body's own heading)."""
+        if len(self._headings) != len(batch):
+            self._headings = [None] * len(batch)
+        starting = (np.zeros(len(batch), bool) if episode_start is None
+                    else np.asarray(episode_start, dtype=bool).reshape(-1))
+        for k, obs in enumerate(batch):
+            if (obs[self._n_q + self._n_qd:] > 0.5).any():
+                self._headings[k] = None
+            elif starting[k] or self._headings[k] is None:
+                self._headings[k] = self.heading(obs)
+        return self._headings
+
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
         batch = observation.reshape(-1, observation.shape[-1])
-        planar = np.array([self.projection(o) for o in batch])
+        headings = self.flight_headings(batch, episode_start)
+        planar = np.array([self.projection(o, h) for o, h in zip(batch, headings)])
         planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)
         planar_actions = planar_actions.reshape(len(batch), -1)
         n = len(self._planar_limits)

@@ -177,6 +177,21 @@ def test_bipeds_with_frontal_hips_land_forward_drops(body):
     assert all(outcomes)
 
 
+def test_the_legs_reach_the_ground_without_running_away_in_flight():
+    """In flight the planar twin's plane keeps the heading the body left the ground with: turned with the
+    torso, which yaws in reaction to the legs' swing, it moved the landing goals and the joints ran away
+    before touchdown (seed 13 at 0.32 s)."""
+    env = gym.make("bipeds/B3D7Link-Drop-v0")
+    policy = reference_policy(env)
+    try:
+        obs, info = env.reset(seed=13)
+        while not info["pad_contact"].any():
+            obs, _, terminated, _, info = env.step(policy.predict(obs)[0])
+            assert not terminated, info["termination_reason"]
+    finally:
+        env.close()
+
+
 def test_b3d_3link_is_balanced_by_its_planar_twin_alone():
     env = gym.make("bipeds/B3D3Link-Balance-v0")
     assert reference_policy(env).planes == "sagittal (the planar twin's controller)"
