@@ -1,4 +1,4 @@
-"""Vectorised stepping on this machine: Gymnasium's sync and async vector envs, and the ceiling.
+"""Vectorised stepping on this machine: Gymnasium's and bipeds' vector envs, and the ceiling.
 
     python benchmarks/vector_rate.py [--id bipeds/M2D4Link-Balance-v0] [--envs 2 8] [--steps 1000] [--repeats 5]
 
@@ -9,8 +9,8 @@ they end):
 * ``two at once``: two processes each stepping its own env at the same time; their summed steps/s
   over ``one`` is the most any two-process vectorisation can gain here (the cores share caches and
   memory bandwidth, and PyBullet's stepping is memory-bound);
-* ``sync`` / ``async``: ``gymnasium.make_vec(id, n, vectorization_mode=...)`` for each ``--envs`` n,
-  and async / sync.
+* ``sync`` / ``gym async``: ``gymnasium.make_vec(id, n, vectorization_mode=...)`` for each ``--envs`` n;
+* ``bipeds async``: ``bipeds.make_vec(id, n, "async")`` (:mod:`bipeds.vector`), and its ratio to sync.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import time
 import gymnasium as gym
 import numpy as np
 
+import bipeds
 import bipeds.envs  # noqa: F401  (registers the ids)
 
 
@@ -59,7 +60,10 @@ def concurrent_rate(env_id: str, steps: int, processes: int = 2) -> float:
 
 
 def vector_rate(env_id: str, n: int, mode: str, steps: int) -> float:
-    envs = gym.make_vec(env_id, num_envs=n, vectorization_mode=mode)
+    if mode == "bipeds async":
+        envs = bipeds.make_vec(env_id, n, "async")
+    else:
+        envs = gym.make_vec(env_id, num_envs=n, vectorization_mode=mode)
     envs.reset(seed=0)
     actions = np.zeros(envs.action_space.shape, np.float32)
     for _ in range(10):
@@ -84,15 +88,16 @@ def main(argv=None) -> None:
         runs.setdefault("one", []).append(single_rate(args.id, args.steps))
         runs.setdefault("two", []).append(concurrent_rate(args.id, args.steps))
         for n in args.envs:
-            for mode in ("sync", "async"):
+            for mode in ("sync", "async", "bipeds async"):
                 runs.setdefault(f"{mode} {n}", []).append(vector_rate(args.id, n, mode, max(args.steps // n, 50)))
     rate = {key: statistics.median(values) for key, values in runs.items()}
     print(f"{args.id}, zero actions, median of {args.repeats}, steps/s")
     print(f"  one env, one process         {rate['one']:8.0f}")
     print(f"  two processes at once (sum)  {rate['two']:8.0f}   x{rate['two'] / rate['one']:.2f} of one: the ceiling")
     for n in args.envs:
-        sync, async_ = rate[f"sync {n}"], rate[f"async {n}"]
-        print(f"  {n:2d} envs  sync {sync:8.0f}   async {async_:8.0f}   async/sync {async_ / sync:.2f}")
+        sync, gym_async, ours = rate[f"sync {n}"], rate[f"async {n}"], rate[f"bipeds async {n}"]
+        print(f"  {n:2d} envs  sync {sync:8.0f}   gym async {gym_async:8.0f} (x{gym_async / sync:.2f})   "
+              f"bipeds async {ours:8.0f} (x{ours / sync:.2f} of sync)")
 
 
 if __name__ == "__main__":
