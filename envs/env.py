@@ -33,6 +33,7 @@ CAMERA_SPATIAL_YAW, CAMERA_SPATIAL_PITCH = 120.0, -20.0  # deg round from the pl
 CAMERA_PITCH = math.degrees(math.asin((CAMERA_HEIGHT - CAMERA_EYE_HEIGHT) / CAMERA_DISTANCE))  # deg, upward
 MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
 MAX_REWARD_WEIGHT = 1e6  # weights are normalised to sum to 1; this only keeps them finite
+MIN_TORQUE_LIMIT, MAX_TORQUE_LIMIT = 0.01, 1e4  # N m a torque_limits entry may be
 
 
 def has_display() -> bool:
@@ -60,7 +61,8 @@ class BipedEnv(gym.Env):
 
     **Action** (``Box(-1, 1)``): one entry per actuated revolute joint (in
     ``torque_joint_names`` order, scaled by the body's ``torque_limits`` in
-    N m), then one per kinematic leg extension (-1 .. 0 .. 1 mapped linearly
+    N m: the parameter table's, or per joint the ``torque_limits`` keyword's),
+    then one per kinematic leg extension (-1 .. 0 .. 1 mapped linearly
     onto its travel ``EXTENSION_RANGE``, 0 = no extension, servoed in position).
 
     **Observation** (``Box(float32)``, names in ``observation_names``): the
@@ -106,7 +108,8 @@ class BipedEnv(gym.Env):
     ranges, see :class:`~bipeds.envs.terrain.Terrain`), ``scenario`` and the
     task's own parameters (:mod:`bipeds.envs.tasks`), ``link_masses`` /
     ``link_lengths`` (dicts overriding the thesis table; the URDF is
-    regenerated), ``reward_weights``, ``terminate_when_fallen``,
+    regenerated), ``torque_limits`` (a dict of actuated joint names to N m;
+    the reference policies read them too), ``reward_weights``, ``terminate_when_fallen``,
     ``contact_model``, ``physics_dt``, ``frame_skip``, ``render_mode`` (``"rgb_array"``: the
     headless TinyRenderer; ``"human"``: the PyBullet GUI), ``width``, ``height``.
     """
@@ -119,7 +122,7 @@ class BipedEnv(gym.Env):
                  physics_dt: float = 1.0 / 240.0, frame_skip: int = 2,
                  link_masses: dict | None = None, link_lengths: dict | None = None,
                  terminate_when_fallen: bool = True, reward_weights: dict | None = None,
-                 width: int = 320, height: int = 240, **task_kwargs):
+                 torque_limits: dict | None = None, width: int = 320, height: int = 240, **task_kwargs):
         task_type = task_class(body, task)
         if render_mode is not None:
             checked_choice("render_mode", render_mode, self.metadata["render_modes"])
@@ -153,6 +156,10 @@ class BipedEnv(gym.Env):
         client.setPhysicsEngineParameter(fixedTimeStep=physics_dt, numSubSteps=0, deterministicOverlappingPairs=1)
         self.ground = self.terrain.build(client)
         self.body = self._load_body(client, link_masses or link_lengths)
+        limits = checked_mapping("torque_limits", torque_limits, self.body.torque_joint_names, MIN_TORQUE_LIMIT,
+                                 MAX_TORQUE_LIMIT, "actuated joint")
+        self.body.torque_limits = np.array([limits.get(n, limit) for n, limit in
+                                            zip(self.body.torque_joint_names, self.body.torque_limits)])
         for link in [-1, *self.body.link_index.values()]:  # no drag: PyBullet's default damps every link
             client.changeDynamics(self.body.id, link, lateralFriction=1.0, restitution=0.0,
                                   linearDamping=0.0, angularDamping=0.0)

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import bipeds
+from bipeds.baselines import reference_policy
 
 
 def _make(body, task, **kwargs):
@@ -83,6 +84,9 @@ def test_numpy_scalars_are_numbers():
     ({"link_lengths": {"leg": 0.05}}, ValueError, r"link_lengths\['leg'\] must lie in \[0.06, 100.0\], got 0.05"),
     ({"link_masses": {"leg": 0.0}}, ValueError, r"link_masses\['leg'\] must lie in \[0.01"),
     ({"link_lengths": {"extension": 0.1}}, ValueError, "there is no link 'extension'"),
+    ({"torque_limits": {"knee": 10.0}}, ValueError, "there is no actuated joint 'knee'; the actuated joints are"),
+    ({"torque_limits": {"hip": 0.0}}, ValueError, r"torque_limits\['hip'\] must lie in \[0.01, 10000.0\], got 0.0"),
+    ({"torque_limits": 50.0}, TypeError, "torque_limits must be a mapping"),
     ({"frame_skip": 2.0}, TypeError, "frame_skip must be an integer"),
     ({"render_mode": 1}, ValueError, "render_mode must be one of"),
     ({"contact_model": None}, ValueError, "contact_model must be one of"),
@@ -92,6 +96,23 @@ def test_numpy_scalars_are_numbers():
 def test_keywords_of_the_wrong_kind_are_refused_by_name(kwargs, error, match):
     with pytest.raises(error, match=match):
         _make("m2d-2link", "drop", **kwargs)
+
+
+def test_torque_limits_scale_the_action_and_the_reference_keeps_within_them():
+    env = bipeds.make("b2d-5link", "balance", torque_limits={"left_knee": 20.0, "right_knee": 20.0})
+    try:
+        base = env.unwrapped
+        knees = [base.torque_joint_names.index(n) for n in ("left_knee", "right_knee")]
+        env.reset(seed=0)
+        _, _, _, _, info = env.step(np.ones(env.action_space.shape, np.float32))
+        np.testing.assert_allclose(info["torques"][knees], 20.0)
+        assert base.body.torque_limits[base.torque_joint_names.index("left_hip")] == 250.0  # the table's
+        policy, (obs, _) = reference_policy(env), env.reset(seed=1)
+        for _ in range(120):
+            obs, _, terminated, _, info = env.step(policy.predict(obs)[0])
+            assert np.abs(info["torques"][knees]).max() <= 20.0 + 1e-9 and not terminated
+    finally:
+        env.close()
 
 
 def test_the_smallest_links_allowed_keep_their_inertia_in_pybullet_and_step():
