@@ -1,9 +1,9 @@
 """Vectorised environments: ``make_vec(env_id, num_envs, vectorization_mode)``.
 
 ``"sync"`` is Gymnasium's ``SyncVectorEnv``.  ``"async"`` is :class:`PollingVectorEnv`: the envs
-are split into one shard per core; the main process steps the first shard itself while a worker
-process steps each other shard, and both sides wait by polling their pipe rather than sleeping in
-it.  A bipeds step costs about 0.1 ms, and a process woken from a blocking read on this kind of
+are split into shards (by default one per ``MIN_SHARD`` envs, at most one per core); the main
+process steps the first shard itself while a worker process steps each other shard, and both sides
+wait by polling their pipe rather than sleeping in it.  A bipeds step costs about 0.1 ms, and a process woken from a blocking read on this kind of
 machine (a virtual one) takes longer than that, which is why Gymnasium's ``AsyncVectorEnv`` runs
 slower than ``SyncVectorEnv`` here (``benchmarks/vector_rate.py``).  A worker polls for
 ``POLL_SECONDS`` after each step, then blocks: between rollouts (a policy update) it sleeps.
