@@ -130,7 +130,7 @@ class SagittalTwinReference:
                 self._headings[k] = None
             elif starting[k] or self._headings[k] is None:
                 self._headings[k] = self.heading(obs)
-        return self._headings
+        return list(self._headings)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)

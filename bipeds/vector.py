@@ -46,7 +46,7 @@ def make_vec(env_id: str, num_envs: int = 1, vectorization_mode: str = "async", 
         if workers is not None:
             raise ValueError(f"workers applies to vectorization_mode='async' only, got workers={workers!r}")
         return gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync", **kwargs)
-    cores = os.cpu_count() or 1
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     workers = (min(cores, max(1, num_envs // MIN_SHARD)) if workers is None
                else checked_integer("workers", workers, 1, num_envs))
     return PollingVectorEnv(env_id, num_envs, workers, kwargs)
@@ -66,13 +66,13 @@ class _Shard:
         self.ended = [False] * count
 
     def reset(self, seeds, options):
-        """The shard's observations and merged infos."""
+        """The shard's observations and its envs' infos."""
         self.ended = [False] * len(self.envs)
         results = [env.reset(seed=seed, options=options) for env, seed in zip(self.envs, seeds)]
-        return np.stack([obs for obs, _ in results]), merged_infos([info for _, info in results])
+        return np.stack([obs for obs, _ in results]), [info for _, info in results]
 
     def step(self, actions):
-        """The shard's observations, rewards, terminations, truncations and merged infos."""
+        """The shard's observations, rewards, terminations, truncations and its envs' infos."""
         out = []
         for k, (env, action) in enumerate(zip(self.envs, actions)):
             if self.ended[k]:
@@ -83,8 +83,7 @@ class _Shard:
                 out.append((obs, float(reward), bool(terminated), bool(truncated), info))
             self.ended[k] = out[-1][2] or out[-1][3]
         return (np.stack([r[0] for r in out]), np.array([r[1] for r in out], np.float64),
-                np.array([r[2] for r in out]), np.array([r[3] for r in out]),
-                merged_infos([r[4] for r in out]))
+                np.array([r[2] for r in out]), np.array([r[3] for r in out]), [r[4] for r in out])
 
     def close(self):
         for env in self.envs:
@@ -122,27 +121,6 @@ def merged_infos(infos: list[dict]) -> dict:
     return merged
 
 
-def _joined(parts: list[dict], sizes: list[int]) -> dict:
-    """Shards' merged infos as one merged info over all their envs, in order: each key's entries and
-    mask concatenated, a shard without the key filled as ``_add_info`` fills an env without it (zeros,
-    or ``None`` in an object array; the mask false), in the dtype of the first shard that has it."""
-    joined: dict = {}
-    keys = list(dict.fromkeys(key for part in parts for key in part if not key.startswith("_") or key[1:] not in part))
-    for key in keys:
-        present = [part[key] for part in parts if key in part]
-        if isinstance(present[0], dict):
-            joined[key] = _joined([part.get(key, {}) for part in parts], sizes)
-        else:
-            first = present[0]
-            filled = [part[key].astype(first.dtype, copy=False) if key in part
-                      else np.full((size, *first.shape[1:]), None if first.dtype == object else 0, first.dtype)
-                      for part, size in zip(parts, sizes)]
-            joined[key] = np.concatenate(filled)
-        joined[f"_{key}"] = np.concatenate([part.get(f"_{key}", np.zeros(size, np.bool_))
-                                            for part, size in zip(parts, sizes)])
-    return joined
-
-
 def _wait(connection) -> None:
     """Poll ``connection`` for up to ``POLL_SECONDS``, then block on it."""
     deadline = time.perf_counter() + POLL_SECONDS
@@ -152,8 +130,12 @@ def _wait(connection) -> None:
             return
 
 
-def _serve(connection, env_id: str, count: int, kwargs: dict) -> None:
-    """A worker process: build a shard, then answer ``reset`` / ``step`` / ``close`` commands."""
+def _serve(connection, inherited, env_id: str, count: int, kwargs: dict) -> None:
+    """A worker process: build a shard, then answer ``reset`` / ``step`` / ``close`` commands.  The
+    main process's ends of the pipes (``inherited`` by the fork) are closed here, so that the worker
+    reads an end of file, and exits, when the main process goes."""
+    for parent_end in inherited:
+        parent_end.close()
     try:
         shard = _Shard(env_id, count, kwargs)
         connection.send(("ready", None))
@@ -162,7 +144,11 @@ def _serve(connection, env_id: str, count: int, kwargs: dict) -> None:
         return
     while True:
         _wait(connection)
-        command, data = connection.recv()
+        try:
+            command, data = connection.recv()
+        except (EOFError, OSError):  # the main process has gone
+            shard.close()
+            return
         if command == "close":
             shard.close()
             connection.send(("closed", None))
@@ -175,39 +161,39 @@ def _serve(connection, env_id: str, count: int, kwargs: dict) -> None:
 
 
 class PollingVectorEnv(VectorEnv):
-    """``num_envs`` envs over ``workers`` processes, the main one included (see the module docstring)."""
-
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+    """``num_envs`` envs over ``workers`` processes, the main one included (see the module docstring).
+    ``reset`` and ``step`` are Gymnasium's; ``render``, ``call``, ``get_attr`` and ``set_attr`` are not
+    offered (the envs live in other processes): use ``"sync"`` for those."""
 
     def __init__(self, env_id: str, num_envs: int, workers: int, kwargs: dict | None = None):
         kwargs = dict(kwargs or {})
         self.num_envs = num_envs
         self.shards = _shards(num_envs, workers)
-        self._sizes = [len(shard) for shard in self.shards]
+        self.closed, self._main, self._broken = True, None, None
         context = multiprocessing.get_context("fork")
         self._connections, self._processes = [], []
         for shard in self.shards[1:]:  # started before the main shard: a fork copies no PyBullet client
             mine, theirs = context.Pipe()
-            process = context.Process(target=_serve, args=(theirs, env_id, len(shard), kwargs), daemon=True)
+            process = context.Process(target=_serve, args=(theirs, [*self._connections, mine], env_id, len(shard),
+                                                           kwargs), daemon=True)
             process.start()
             theirs.close()
             self._connections.append(mine)
             self._processes.append(process)
+        self.closed = False
         try:
-            self._main = None
             self._main = _Shard(env_id, len(self.shards[0]), kwargs)
-            for connection in self._connections:
-                self._receive(connection)
+            self._gather(lambda: None)  # the workers' shards are built
         except Exception:
-            self.close_extras()
+            self.close()
             raise
         first = self._main.envs[0]
         self.single_observation_space, self.single_action_space = first.observation_space, first.action_space
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
+        self.metadata = {**first.metadata, "autoreset_mode": AutoresetMode.NEXT_STEP}
         self.spec = first.spec
         self.render_mode = None
-        self.closed = False
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
         if seed is None or isinstance(seed, int):
@@ -217,29 +203,28 @@ class PollingVectorEnv(VectorEnv):
             if len(seeds) != self.num_envs:
                 raise ValueError(f"seed as a list must have num_envs={self.num_envs} entries, got {len(seeds)}")
         if options is not None and "reset_mask" in options:
-            raise ValueError("options['reset_mask'] belongs to the disabled autoreset mode; this vector env "
-                             "resets each env on the step after it ends (Gymnasium's next-step autoreset)")
-        for connection, shard in zip(self._connections, self.shards[1:]):
-            connection.send(("reset", ([seeds[i] for i in shard], options)))
+            raise ValueError("options['reset_mask'] is not taken by this vector env: it resets each env on the "
+                             "step after the env ends (Gymnasium's next-step autoreset); reset() resets them all")
+        self._send("reset", [([seeds[i] for i in shard], options) for shard in self.shards[1:]])
         parts = self._gather(lambda: self._main.reset([seeds[i] for i in self.shards[0]], options))
-        return np.concatenate([p[0] for p in parts]), _joined([p[1] for p in parts], self._sizes)
+        return np.concatenate([p[0] for p in parts]), merged_infos([info for p in parts for info in p[1]])
 
     def step(self, actions):
         actions = np.asarray(actions)
         if actions.shape != self.action_space.shape:
             raise ValueError(f"actions must have shape {self.action_space.shape}, got {actions.shape}")
-        for connection, shard in zip(self._connections, self.shards[1:]):
-            connection.send(("step", actions[shard.start:shard.stop]))
+        self._send("step", [actions[shard.start:shard.stop] for shard in self.shards[1:]])
         parts = self._gather(lambda: self._main.step(actions[: len(self.shards[0])]))
         return (*(np.concatenate([p[k] for p in parts]) for k in range(4)),
-                _joined([p[4] for p in parts], self._sizes))
+                merged_infos([info for p in parts for info in p[4]]))
 
     def close_extras(self, **kwargs):
         for connection in self._connections:
             try:
                 connection.send(("close", None))
-                self._receive(connection)
-            except (BrokenPipeError, EOFError, RuntimeError):
+                _wait(connection)
+                connection.recv()
+            except (OSError, EOFError):
                 pass
             connection.close()
         for process in self._processes:
@@ -249,6 +234,23 @@ class PollingVectorEnv(VectorEnv):
         if self._main is not None:
             self._main.close()
 
+    def __del__(self):
+        if not getattr(self, "closed", True):
+            self.close()
+
+    def _send(self, command: str, payloads: list) -> None:
+        if self._broken:
+            raise RuntimeError(f"this vector env is broken ({self._broken}); close it and make another")
+        for k, (connection, payload) in enumerate(zip(self._connections, payloads)):
+            try:
+                connection.send((command, payload))
+            except OSError:
+                self._broken = f"worker {k + 1} has gone"
+                # the workers sent to before it answer; hear them out before raising
+                for earlier in self._connections[:k]:
+                    self._answer(earlier)
+                raise RuntimeError(f"this vector env is broken ({self._broken}); close it and make another")
+
     def _gather(self, main_shard) -> list:
         """The main shard's result (``main_shard()``) and every worker's answer to the command just sent;
         the workers are heard out even when the main shard raises, so that no answer is left unread."""
@@ -256,17 +258,18 @@ class PollingVectorEnv(VectorEnv):
             parts = [main_shard()]
         finally:
             answers = [self._answer(connection) for connection in self._connections]
-        for status, data in answers:
+        for k, (status, data) in enumerate(answers):
+            if status == "gone":
+                self._broken = f"worker {k + 1} has gone"
+                raise RuntimeError(f"this vector env is broken ({self._broken}); close it and make another")
             if status == "error":
-                raise RuntimeError(f"an environment failed in a worker process:\n{data}")
+                raise RuntimeError(f"an environment failed in worker {k + 1}:\n{data}")
         return parts + [data for _, data in answers]
 
     def _answer(self, connection):
-        _wait(connection)
-        return connection.recv()
-
-    def _receive(self, connection):
-        status, data = self._answer(connection)
-        if status == "error":
-            raise RuntimeError(f"an environment failed in a worker process:\n{data}")
-        return data
+        """A worker's answer: ``(status, data)``; ``("gone", None)`` when the worker has died."""
+        try:
+            _wait(connection)
+            return connection.recv()
+        except (EOFError, OSError):
+            return "gone", None

@@ -249,7 +249,7 @@ class BipedEnv(gym.Env):
         self.task.start(self._reading)
         extras = self.task.measure(self._reading, state, self.time)
         self._last_observation = self._observation()
-        return self._last_observation, self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
+        return self._last_observation.copy(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
 
     def step(self, action):
         action = self._check_action(action)
@@ -299,7 +299,7 @@ class BipedEnv(gym.Env):
             info["is_success"] = False
         if finite:  # the state reached, a runaway one included; a non-finite one leaves the last finite state
             self._last_observation = self._observation()
-        observation = self._last_observation if finite else self._last_observation.copy()
+        observation = self._last_observation.copy()
         if self.render_mode == "human":
             self.render()
         return observation, float(sum(weighted.values())), reason is not None, False, info

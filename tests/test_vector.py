@@ -1,5 +1,6 @@
 """bipeds.make_vec: the async vector env steps as Gymnasium's SyncVectorEnv does, entry for entry."""
 
+import gc
 import multiprocessing
 
 import numpy as np
@@ -61,7 +62,7 @@ def test_bad_arguments_are_refused_and_leave_no_worker_behind():
         with pytest.raises(ValueError, match="actions must have shape"):
             envs.step(np.zeros(3))
         envs.reset(seed=0)
-        with pytest.raises(RuntimeError, match="worker process"):  # the worker's env refuses a NaN action too
+        with pytest.raises(RuntimeError, match="failed in worker 1"):  # the worker's env refuses a NaN action too
             envs.step(np.array([[0.0, 0.0, 0.0], [np.nan, 0.0, 0.0]], np.float32))
         with pytest.raises(ValueError, match="finite"):  # the main process's env
             envs.step(np.array([[np.nan, 0.0, 0.0], [0.0, 0.0, 0.0]], np.float32))
@@ -70,8 +71,47 @@ def test_bad_arguments_are_refused_and_leave_no_worker_behind():
         envs.close()
 
 
-def test_close_ends_the_worker_processes():
+def test_close_ends_the_worker_processes_and_so_does_dropping_the_env():
     envs = bipeds.make_vec(ENV_ID, 2, "async", workers=2)
     processes = list(envs._processes)
     envs.close()
     assert processes and not any(process.is_alive() for process in processes)
+    envs = bipeds.make_vec(ENV_ID, 2, "async", workers=2)
+    processes = list(envs._processes)
+    del envs
+    gc.collect()
+    for process in processes:
+        process.join(timeout=5)
+    assert not any(process.is_alive() for process in processes)
+
+
+def test_a_worker_that_dies_is_reported_not_waited_for():
+    envs = bipeds.make_vec(ENV_ID, 3, "async", workers=3)
+    try:
+        envs.reset(seed=0)
+        envs._processes[0].kill()
+        envs._processes[0].join()
+        with pytest.raises(RuntimeError, match="worker 1 has gone"):
+            envs.step(np.zeros(envs.action_space.shape, np.float32))
+        with pytest.raises(RuntimeError, match="broken"):
+            envs.step(np.zeros(envs.action_space.shape, np.float32))
+    finally:
+        envs.close()
+
+
+def test_infos_of_mixed_types_merge_as_sync_merges_them():
+    """Each key takes the type of the first env that has it, across the shards as in SyncVectorEnv."""
+    from gymnasium.vector import VectorEnv
+
+    from bipeds.vector import merged_infos
+
+    class Batch:
+        num_envs = 3
+        _add_info = VectorEnv._add_info
+
+    for infos in ([{"x": 1.5}, {"x": 0}, {"x": 0.5}], [{"x": 3}, {"x": True}, {"x": 2.7}],
+                  [{}, {"r": "fall", "d": {"a": np.float32(1.0)}}, {"v": np.ones(2)}], [{"o": np.float32(2.0)}, {}, {}]):
+        expected: dict = {}
+        for i, info in enumerate(infos):
+            expected = Batch()._add_info(expected, info, i)
+        assert_same_infos(merged_infos(infos), expected)
