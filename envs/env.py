@@ -187,7 +187,7 @@ class BipedEnv(gym.Env):
         self._set_motors = functools.partial(p.setJointMotorControlArray, physicsClientId=client._client)
         self._step_simulation = functools.partial(p.stepSimulation, physicsClientId=client._client)
         self._reading = None
-        self._last_observation = None
+        self._finite_reading = None  # the last reading with a finite state: a non-finite step's observation
         self._balanced_steps = 0
         self.time = 0.0
 
@@ -248,8 +248,8 @@ class BipedEnv(gym.Env):
         self._count_balanced(state)
         self.task.start(self._reading)
         extras = self.task.measure(self._reading, state, self.time)
-        self._last_observation = self._observation()
-        return self._last_observation.copy(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
+        self._finite_reading = self._reading
+        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
 
     def step(self, action):
         action = self._check_action(action)
@@ -298,8 +298,8 @@ class BipedEnv(gym.Env):
             info["termination_reason"] = reason
             info["is_success"] = False
         if finite:  # the state reached, a runaway one included; a non-finite one leaves the last finite state
-            self._last_observation = self._observation()
-        observation = self._last_observation.copy()
+            self._finite_reading = reading
+        observation = self._observation(self._finite_reading)
         if self.render_mode == "human":
             self.render()
         return observation, float(sum(weighted.values())), reason is not None, False, info
@@ -357,9 +357,10 @@ class BipedEnv(gym.Env):
             raise ValueError(f"action must be finite (no NaN or inf), got {array}")
         return array.astype(np.float64).clip(-1.0, 1.0)
 
-    def _observation(self) -> np.ndarray:
-        r = self._reading
-        return np.concatenate([r.q, r.qd, r.pad_contact]).astype(np.float32)
+    def _observation(self, reading=None) -> np.ndarray:
+        """The observation of ``reading`` (default: the last one)."""
+        reading = self._reading if reading is None else reading
+        return np.concatenate([reading.q, reading.qd, reading.pad_contact]).astype(np.float32)
 
     def _count_balanced(self, state) -> None:
         """Advance the run of consecutive balanced steps (``is_success`` needs SETTLE_TIME of it)."""
