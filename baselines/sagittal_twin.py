@@ -118,9 +118,9 @@ class SagittalTwinReference:
 
     def flight_headings(self, batch: np.ndarray, episode_start=None) -> list[float | None]:
         """Per environment, the sagittal plane's heading: in flight the body's heading when it left the
-        ground (held: the torso yaws in reaction to the legs' swing, and a plane turning with it moved the
-        5.6.2 goals and so the swing that turned it, until the joints ran away), on the ground ``None``
-        (the body's own heading)."""
+        ground (held, because the torso yaws in reaction to the legs' swing, and a plane turning with it
+        would move the 5.6.2 goals and so the swing that turns it), on the ground ``None`` (the body's
+        own heading)."""
         if len(self._headings) != len(batch):
             self._headings = [None] * len(batch)
         starting = (np.zeros(len(batch), bool) if episode_start is None
