@@ -63,11 +63,12 @@ class DoubleSupportReference:
         joints = [j for j in self.layout.joints if not j.startswith("right_")]
         virtual_joints = tuple(j.removeprefix("left_") for j in joints)
         virtual_torques = tuple(j.removeprefix("left_") for j in self.torque_joint_names if j.startswith("left_"))
+        limit = dict(zip(self.torque_joint_names, self._torque_limits))
+        virtual_limits = [limit[f"left_{j}"] + limit[f"right_{j}"] for j in virtual_torques]  # both legs' torques
         self.monoped = MonopedReference(
             self.virtual, [f"q_{j}" for j in virtual_joints] + [f"qd_{j}" for j in virtual_joints]
             + [f"contact_{p.name}" for p in self.virtual.pads],
-            virtual_torques, [self.virtual.segment(s.name).torque_limit for s in self.virtual.actuated
-                              if s.kind == "revolute"], dt, weights=record(params.key).matching_monoped)
+            virtual_torques, virtual_limits, dt, weights=record(params.key).matching_monoped)
         index = {j: k for k, j in enumerate(self.layout.joints)}
         # columns averaged into each virtual joint, and the pads OR-ed into each virtual pad
         self._pairs = [[index[j]] if j.startswith("root_") else [index[j], index["right_" + j.removeprefix("left_")]]

@@ -57,7 +57,7 @@ class SagittalTwinReference:
         self._planar_joints = tuple(j.name for j in model.movable_joints)
         names = ([f"q_{j}" for j in self._planar_joints] + [f"qd_{j}" for j in self._planar_joints]
                  + [f"contact_{link.name}" for link in model.pads])
-        torque_names = tuple(j.name for j in model.body_joints if j.role != "extension" and j.torque_limit > 0)
+        torque_names = tuple(j.name for j in model.body_joints if j.torque_driven)
         self._planar_limits = np.array([next(j.torque_limit for j in model.joints if j.name == n)
                                         for n in torque_names])
         twin = DoubleSupportReference if planar.legs else MonopedReference

@@ -261,8 +261,8 @@ def _parser() -> Parser:
         cmd = sub.add_parser(name, help=text)
         cmd.add_argument("env_id", type=_env_id, help="a registered id, e.g. bipeds/M2D2Link-Drop-v0")
         cmd.add_argument("--policy", default="reference",
-                         help="'reference' (the thesis controller), 'ppo' (the id's shipped agent) or the path of "
-                              "a saved agent (.zip)")
+                         help="'reference' (the thesis controller), 'ppo' (the id's shipped agent), 'random' "
+                              "(uniform full-scale actions) or the path of a saved agent (.zip)")
         cmd.add_argument("--seed", type=_at_least(0), default=0)
         cmd.add_argument("--env-kwargs", nargs="*", default=[], metavar="KEY=VALUE",
                          help="environment keywords, values in YAML (e.g. mu=0.5 scenario=thesis)")

@@ -31,7 +31,10 @@ CAMERA_DISTANCE, CAMERA_HEIGHT, CAMERA_EYE_HEIGHT = 5.0, 1.4, 0.02  # m
 # a spatial body is seen obliquely from the front and from above, both legs and the ground's plane in view
 CAMERA_SPATIAL_YAW, CAMERA_SPATIAL_PITCH = 120.0, -20.0  # deg round from the planar side view, and downward
 CAMERA_PITCH = math.degrees(math.asin((CAMERA_HEIGHT - CAMERA_EYE_HEIGHT) / CAMERA_DISTANCE))  # deg, upward
-MAX_RATE = 99.0  # m/s or rad/s: PyBullet clamps joint speeds at 100, so a joint there has run away
+MAX_RATE = 1000.0  # m/s or rad/s: a state faster than this has run away (random actions stay below 300)
+# PyBullet's own clamp on joint speeds (its default, 100 rad/s, is reached by a light foot flailing): above
+# MAX_RATE, so that a runaway shows rather than being clamped
+MAX_JOINT_VELOCITY = 10 * MAX_RATE
 MAX_REWARD_WEIGHT = 1e6  # weights are normalised to sum to 1; this only keeps them finite
 MIN_TORQUE_LIMIT, MAX_TORQUE_LIMIT = 0.01, 1e4  # N m a torque_limits entry may be
 
@@ -61,7 +64,8 @@ class BipedEnv(gym.Env):
 
     **Action** (``Box(-1, 1)``): one entry per actuated revolute joint (in
     ``torque_joint_names`` order, scaled by the body's ``torque_limits`` in
-    N m: the parameter table's, or per joint the ``torque_limits`` keyword's),
+    N m: two body weights at each joint's lever (bipeds.urdf.actuators), or per joint the
+    ``torque_limits`` keyword's),
     then one per kinematic leg extension (-1 .. 0 .. 1 mapped linearly
     onto its travel ``EXTENSION_RANGE``, 0 = no extension, servoed in position).
 
@@ -165,6 +169,8 @@ class BipedEnv(gym.Env):
                                   linearDamping=0.0, angularDamping=0.0)
         for link in self.body.pad_links:
             client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
+        for joint in self.body.movable:
+            client.changeDynamics(self.body.id, joint, maxJointVelocity=MAX_JOINT_VELOCITY)
         self.contact_model = contact_model
         pads = SpatialThesisPads if self.body.floating else ThesisPads
         self._pads = pads(client, self.body, self.terrain, self.ground, physics_dt) if contact_model == "thesis" else None

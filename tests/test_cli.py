@@ -174,7 +174,20 @@ def test_eval_help_names_the_policies(capsys):
         cli.main(["eval", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert exit_.value.code == 0
-    assert "'reference' (the thesis controller), 'ppo' (the id's shipped agent) or the path of a saved agent" in text
+    assert ("'reference' (the thesis controller), 'ppo' (the id's shipped agent), 'random' (uniform full-scale "
+            "actions) or the path of a saved agent") in text
+
+
+def test_eval_runs_random_actions_the_same_in_any_number_of_processes(tmp_path):
+    """--policy random draws each episode's actions from its seed: workers change nothing."""
+    outputs = []
+    for workers in (1, 2):
+        out = tmp_path / f"random-{workers}.json"
+        cli.main(["eval", "bipeds/M2D4Link-Balance-v0", "--policy", "random", "--episodes", "4",
+                  "--workers", str(workers), "--json", str(out)])
+        outputs.append(json.loads(out.read_text()))
+    assert outputs[0]["episodes"] == outputs[1]["episodes"]
+    assert outputs[0]["blow_ups"] == 0 and outputs[0]["falls"] == 4
 
 
 def test_a_runtime_failure_is_one_line_and_code_1(capfd, monkeypatch):
@@ -197,7 +210,8 @@ def test_an_interrupted_eval_exits_130_and_writes_nothing(capfd, tmp_path, monke
 
 def test_an_interrupted_save_leaves_no_half_written_file(tmp_path, monkeypatch):
     result = evaluation.summarise(ID, {}, [{"seed": 0, "is_success": True, "return": 1.0, "time_to_balance": 0.5,
-                                            "fell": False, "energy": 2.0}])
+                                            "fell": False, "energy": 2.0, "duration": 5.0,
+                                            "termination_reason": None}])
     monkeypatch.setattr(evaluation.os, "replace", interrupt)
     with pytest.raises(KeyboardInterrupt):
         evaluation.save(result, tmp_path / "eval.json")

@@ -182,7 +182,7 @@ def test_passive_frontal_ankles_have_springs_and_no_torque():
     for key in ("b3d-8link-17dof", "b3d-10link"):
         ankles = [j for j in RECORDS[key].models[0].joints if j.role == "frontal_ankle"]
         assert len(ankles) == 2
-        assert all(j.passive and j.stiffness > 0 and j.damping > 0 and j.torque_limit == 0 for j in ankles)
+        assert all(j.passive and j.stiffness > 0 and j.damping > 0 and not j.torque_driven for j in ankles)
 
 
 @pytest.mark.parametrize("key", ["m3d-4link", "b3d-7link", "b3d-8link", "b3d-8link-17dof", "b3d-10link"])

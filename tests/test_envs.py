@@ -11,6 +11,7 @@ from gymnasium.utils.env_checker import check_env
 import bipeds
 import bipeds.envs
 from bipeds.baselines import reference_policy
+from bipeds.envs.env import MAX_RATE
 from bipeds.envs.registry import registered_ids
 
 IDS = registered_ids()
@@ -243,19 +244,41 @@ def test_a_fall_terminates_and_the_time_limit_truncates():
         env.close()
 
 
+@pytest.mark.parametrize("env_id", ["bipeds/M2D3Link-Balance-v0", "bipeds/M2D4Link-Drop-v0", "bipeds/B2D5Link-Walk-v0",
+                                    "bipeds/B2D7Link-Balance-v0"])
+def test_full_scale_random_actions_topple_the_body_without_a_blow_up(env_id):
+    """Issue 21: uniform actions in [-1, 1] flail the limbs and the body falls; no episode ends as a
+    physics blow-up, and the median one lasts the 0.3 s a standing body takes to topple."""
+    env = gym.make(env_id)
+    try:
+        durations = []
+        for seed in range(20):
+            env.reset(seed=seed)
+            env.action_space.seed(seed)
+            steps, done = 0, False
+            while not done:
+                _, _, terminated, truncated, info = env.step(env.action_space.sample())
+                steps, done = steps + 1, terminated or truncated
+            assert not info.get("termination_reason", "").startswith("physics blow-up"), (seed, info)
+            durations.append(steps * env.unwrapped.dt)
+        assert np.median(durations) >= 0.3, durations
+    finally:
+        env.close()
+
+
 def test_physics_blow_up_ends_the_episode_with_a_reason():
     env = bipeds.make("m2d-3link", "drop", scenario="still", terminate_when_fallen=False)
     try:
         env.reset(seed=0)
         base = env.unwrapped
-        base.body.set_state(np.array([0.0, 2.0, 0.0, 0.0, 0.0]), np.full(5, 150.0))
+        base.body.set_state(np.array([0.0, 2.0, 0.0, 0.0, 0.0]), np.full(5, 2.0 * MAX_RATE))
         observation, reward, terminated, _, info = env.step(np.zeros(2))
         assert terminated and info["termination_reason"].startswith("physics blow-up") and reward == 0.0
         # the terminal observation is the state reached (Gymnasium's terminal step), not a placeholder
         reading = base._reading
         np.testing.assert_array_equal(observation, np.concatenate([reading.q, reading.qd, reading.pad_contact])
                                       .astype(np.float32))
-        assert np.isfinite(observation).all() and np.abs(observation[5:10]).max() > 99.0
+        assert np.isfinite(observation).all() and np.abs(observation[5:10]).max() > MAX_RATE
     finally:
         env.close()
 

@@ -6,6 +6,8 @@ import pytest
 
 import bipeds
 from bipeds.baselines import reference_policy
+from bipeds.urdf.actuators import TORQUE_LIMIT_WEIGHTS
+from bipeds.urdf.parameters import GRAVITY, PAD_RADIUS
 
 
 def _make(body, task, **kwargs):
@@ -106,13 +108,33 @@ def test_torque_limits_scale_the_action_and_the_reference_keeps_within_them():
         env.reset(seed=0)
         _, _, _, _, info = env.step(np.ones(env.action_space.shape, np.float32))
         np.testing.assert_allclose(info["torques"][knees], 20.0)
-        assert base.body.torque_limits[base.torque_joint_names.index("left_hip")] == 250.0  # the table's
+        hip = base.body.torque_limits[base.torque_joint_names.index("left_hip")]
+        assert hip == pytest.approx(TORQUE_LIMIT_WEIGHTS * 4.0 * GRAVITY * (1.0 - PAD_RADIUS))  # derived: 4 kg, 1 m leg
         policy, (obs, _) = reference_policy(env), env.reset(seed=1)
         for _ in range(120):
             obs, _, terminated, _, info = env.step(policy.predict(obs)[0])
             assert np.abs(info["torques"][knees]).max() <= 20.0 + 1e-9 and not terminated
     finally:
         env.close()
+
+
+def test_torque_limits_are_body_weights_at_each_joints_lever_and_follow_the_body():
+    """bipeds.urdf.actuators: a leg joint holds TORQUE_LIMIT_WEIGHTS body weights at its farthest pad."""
+    def limits(body, **kwargs):
+        env = bipeds.make(body, "balance", **kwargs)
+        try:
+            return dict(zip(env.unwrapped.torque_joint_names, env.unwrapped.body.torque_limits))
+        finally:
+            env.close()
+
+    weight = TORQUE_LIMIT_WEIGHTS * 3.0 * GRAVITY  # Table 6.3: body 2, thigh 0.5, shank 0.5 kg
+    default = limits("m2d-3link")
+    assert default["hip"] == pytest.approx(weight * (1.0 - PAD_RADIUS))  # to the foot pad's centre
+    assert default["knee"] == pytest.approx(weight * (0.5 - PAD_RADIUS))
+    assert limits("m2d-3link", link_masses={"torso": 4.0})["hip"] == pytest.approx(default["hip"] * 5.0 / 3.0)
+    assert limits("m2d-3link", link_lengths={"shank": 0.7})["knee"] == pytest.approx(weight * (0.7 - PAD_RADIUS))
+    footed = limits("m2d-4link")
+    assert footed["ankle"] < footed["knee"] < footed["hip"]
 
 
 def test_the_smallest_links_allowed_keep_their_inertia_in_pybullet_and_step():

@@ -141,7 +141,7 @@ def test_a_body_tipped_sideways_has_fallen():
 @pytest.mark.parametrize("body", ["b3d-3link", "b3d-5link", "b3d-8link-17dof", "m3d-3link"])
 def test_the_pinned_model_agrees_with_pybullets_inverse_dynamics(body):
     params = RECORDS[body].parameters
-    joints = tuple(j.name for j in params.model().body_joints if j.torque_limit > 0 and not j.passive
+    joints = tuple(j.name for j in params.model().body_joints if j.torque_driven and not j.passive
                    and j.role != "extension")
     model = pinned_model(params, joints)
     assert model.gravity_residual < 1e-6

@@ -208,6 +208,8 @@ def summarise(env_id: str, env_kwargs: dict, episodes: list[dict]) -> dict:
         "time_to_balance_mean": float(balance_times.mean()) if len(balance_times) else None,
         "time_to_balance_std": float(balance_times.std()) if len(balance_times) else None,
         "falls": int(sum(e["fell"] for e in episodes)),
+        "blow_ups": int(sum((e["termination_reason"] or "").startswith("physics blow-up") for e in episodes)),
+        "duration_median": float(np.median([e["duration"] for e in episodes])) if episodes else 0.0,
         "energy_mean": float(np.mean([e["energy"] for e in episodes])) if episodes else 0.0,
         "energy_std": float(np.std([e["energy"] for e in episodes])) if episodes else 0.0,
         "episodes": episodes,

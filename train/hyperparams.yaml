@@ -7,7 +7,7 @@ default:
   total_timesteps: 400000
   policy: MlpPolicy
   net_arch: [64, 64]
-  log_std_init: -1.5        # exploration std 0.22 of full torque: std 1 (SB3's default) is 250 N m of noise
+  log_std_init: -1.5        # exploration std 0.22 of full torque: std 1 (SB3's default) is the whole torque limit
   learning_rate: 3.0e-4
   n_steps: 1024
   batch_size: 128
@@ -28,7 +28,8 @@ bipeds/M2D3Link-Drop-v0: {total_timesteps: 600000}
 bipeds/M2D3Link-Balance-v0: {total_timesteps: 600000}
 bipeds/M2D4Link-Drop-v0: {total_timesteps: 600000}
 bipeds/M2D4Link-Balance-v0: {total_timesteps: 600000}
-# the bipeds stand with a few N m at the hips: exploration std 0.03 of the
-# 250 N m limit (7.5 N m) instead of 0.22 (55 N m) let them keep their feet
-bipeds/B2D5Link-Balance-v0: {total_timesteps: 600000, log_std_init: -3.5}
-bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -3.5}
+# the bipeds stand with a few N m at the hips: exploration std 0.06 of the
+# 115-127 N m hip limit (7.5 N m) instead of 0.22 (26 N m) lets them keep their feet
+bipeds/B2D5Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
+bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
+bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}

@@ -1,4 +1,4 @@
-"""Load a policy for the harness: the reference controller or a saved agent."""
+"""Load a policy for the harness: the reference controller, a saved agent, or uniform random actions."""
 
 from __future__ import annotations
 
@@ -104,11 +104,32 @@ class SavedAgent:
         return self._agent.check(env)
 
 
+class RandomPolicy:
+    """Uniform actions over the env's action space (each entry in [-1, 1]: full-scale torques), drawn from a
+    generator seeded by the episode's seed, so an episode is the same in any process."""
+
+    def __init__(self, env):
+        self.env, self.space = env.unwrapped, env.action_space
+        self._rng = np.random.default_rng(0)
+
+    def reset(self) -> None:
+        seed = self.env.np_random_seed
+        self._rng = np.random.default_rng(seed if seed is not None and seed >= 0 else None)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        low, high = self.space.low, self.space.high
+        shape = (*np.shape(observation)[:-1], *self.space.shape)
+        return self._rng.uniform(low, high, shape).astype(self.space.dtype), state
+
+
 def policy_factory(spec: str):
-    """``"reference"``, ``"ppo"`` (the shipped agent of the env's id) or the path of a saved agent
-    -> ``factory(env) -> policy``, picklable; a saved agent is refused by an env it does not fit."""
+    """``"reference"``, ``"ppo"`` (the shipped agent of the env's id), ``"random"`` (:class:`RandomPolicy`) or
+    the path of a saved agent -> ``factory(env) -> policy``, picklable; a saved agent is refused by an env
+    it does not fit."""
     if spec == "reference":
         return reference_policy
+    if spec == "random":
+        return RandomPolicy
     if spec == "ppo":
         return ShippedAgent()
     return SavedAgent(spec)

@@ -25,6 +25,7 @@ from bipeds.train.evaluate import evaluate, save
 from bipeds.train.gait_report import gait_section
 from bipeds.train.parallel import run_jobs
 from bipeds.train.plots import episode_media
+from bipeds.train.policies import policy_factory
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.parameters import BodyParameters
 
@@ -34,6 +35,7 @@ BIPED_VARIANTS = {"balance": (("random, one foot", {"support": "single"}),),
                   "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
                   "stairs": (("random, up", {"direction": "up"}),)}
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
+RANDOM_EPISODES = 100  # uniform-random episodes per id (`bipeds eval --policy random` runs more)
 SWEEP_SEEDS = 20  # episodes per cell of every rate the report prints: one episode moves a cell by 5 %
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
 SWEEPS = {
@@ -168,10 +170,11 @@ def sweep_speed(result: dict, key: str) -> str:
 
 
 def _evaluate_cell(cell: tuple) -> dict:
-    """The reference policy on one (id, seeds, kwargs) cell: a worker's job."""
-    eid, seeds, kwargs = cell
+    """The reference policy (or the policy a fourth entry names) on one (id, seeds, kwargs) cell: a worker's
+    job."""
+    eid, seeds, kwargs, *policy = cell
     register_all()
-    return evaluate(eid, reference_policy, seeds, kwargs, progress=False)
+    return evaluate(eid, policy_factory(policy[0]) if policy else reference_policy, seeds, kwargs, progress=False)
 
 
 def evaluate_cells(cells: list[tuple], workers: int, desc: str, ray: str | None = None) -> list[dict]:
@@ -240,6 +243,26 @@ def _ground_lines(results: dict, ground: list, thesis_pads: list[dict], seed: in
     return lines + [""]
 
 
+def _random_cells(seed: int) -> list[tuple[str, tuple]]:
+    """(id, cell) of uniform random actions on every id's random scenario."""
+    seeds = tuple(range(seed, seed + RANDOM_EPISODES))
+    return [(env_id(body, task), (env_id(body, task), seeds, {"scenario": "random"}, "random")) for body, task in JOBS]
+
+
+def _random_lines(cells: list, results: list[dict], seed: int) -> list[str]:
+    """What full-scale random actions do: how the episodes end, and after how long."""
+    lines = ["## Random actions", "",
+             f"Uniform actions in [-1, 1] (full-scale torques: `bipeds eval ID --policy random`), {RANDOM_EPISODES} "
+             f"episodes per id (seeds {seed}-{seed + RANDOM_EPISODES - 1}) of its random scenario: what an RL agent's "
+             "first exploration sees.  A blow-up is a non-finite or runaway state (bipeds.envs.env.MAX_RATE).", "",
+             "| id | falls | physics blow-ups | time limit | median duration [s] |", "|---|---|---|---|---|"]
+    for (eid, _), result in zip(cells, results):
+        ended = result["falls"]  # every termination: a fall or a blow-up
+        lines.append(f"| `{eid}` | {ended - result['blow_ups']} | {result['blow_ups']} | "
+                     f"{len(result['episodes']) - ended} | {result['duration_median']:.2f} |")
+    return lines + [""]
+
+
 def write_html(markdown_path: Path) -> Path:
     """An HTML rendering of a generated Markdown page, beside it."""
     import markdown
@@ -292,9 +315,10 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
     table = _table_cells(seed, episodes)
-    ground, sweeps = ([], []) if quick else (_ground_cells(seed, episodes), _sweep_cells(seed))
-    evaluated = evaluate_cells([c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps],
-                               workers, "reference report", ray)
+    ground, sweeps, randoms = ([], [], []) if quick else (_ground_cells(seed, episodes), _sweep_cells(seed),
+                                                         _random_cells(seed))
+    evaluated = evaluate_cells([c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps]
+                               + [c for _, c in randoms], workers, "reference report", ray)
     rows, media_rows, results = [], [], {}
     for (eid, label, (_, seeds, _)), result in zip(table, evaluated):
         stem = label.replace(", ", "-").replace(" ", "-")
@@ -346,7 +370,9 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
         lines += [] if quick else gait_section(out, seed)
     if not quick:
         lines += _ground_lines(results, ground, thesis_pads, seed, episodes)
-        lines += _sweep_lines(sweeps, evaluated[len(table) + len(ground):], seed)
+        swept = len(table) + len(ground) + len(sweeps)
+        lines += _sweep_lines(sweeps, evaluated[len(table) + len(ground):swept], seed)
+        lines += _random_lines(randoms, evaluated[swept:], seed)
     lines += [f"_{versions_line()}; {workers} worker process{'es' if workers > 1 else ''}, "
               f"{time.time() - started:.0f} s._", ""]
     (out / "README.md").write_text("\n".join(lines))

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from bipeds.checks import checked_mapping
+from bipeds.urdf.actuators import with_torque_limits
 from bipeds.urdf.model import BodyModel, Inertial, Joint, Link, Shape
 from bipeds.urdf.parameters import (ANKLE_MARGIN, BODY_COLOUR, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_MASS, EXTENSION_RANGE,
                                      FOOT_DROP, FOOT_HEEL, HIP_HALF_WIDTH, LINK_LENGTH_RANGE, LINK_MASS_RANGE, PAD_COLOUR, PAD_RADIUS,
@@ -97,11 +98,6 @@ class SpatialLink:
     side: str = ""
     direction: tuple[float, float, float] | None = None
     start: float = 0.0
-
-
-# N m per joint role, the planar bodies' choices (hips and knees 250, ankles 60); shoulders carry light arms
-TORQUE_LIMITS = {"frontal_hip": 250.0, "sagittal_hip": 250.0, "knee": 250.0, "ankle": 60.0, "frontal_ankle": 60.0,
-                 "body_attachment": 250.0, "waist": 250.0, "shoulder": 60.0, "frontal_shoulder": 60.0}
 
 
 @dataclass(frozen=True)
@@ -206,8 +202,9 @@ class SpatialBody:
         for end in self.extensions:  # an extension slides without turning: its frame is its end frame's
             zero[f"{_prefix(end)}extension"] = zero[end]
         links += [self._pad(name, link, offset, zero) for name, link, offset in self.pads]
-        return BodyModel(self.key, "floating", tuple(links),
-                         f"bipeds/urdf/bodies/{self.key.replace('-', '_')}.py ({self.key}: thesis {self.thesis})")
+        return with_torque_limits(BodyModel(
+            self.key, "floating", tuple(links),
+            f"bipeds/urdf/bodies/{self.key.replace('-', '_')}.py ({self.key}: thesis {self.thesis})"))
 
     # -- parts ------------------------------------------------------------------------
     def _joint(self, row: DHRow, parent: str) -> Joint:
@@ -220,7 +217,7 @@ class SpatialBody:
             return Joint(row.joint, "revolute", parent, xyz, rpy, axis=(0.0, 0.0, 1.0), damping=spring[1],
                          role=row.role, passive=True, stiffness=spring[0])
         return Joint(row.joint, "revolute", parent, xyz, rpy, axis=(0.0, 0.0, 1.0), damping=self.damping,
-                     role=row.role, torque_limit=TORQUE_LIMITS[row.role])
+                     role=row.role, torque_driven=True)
 
     def _distal(self, name: str, children: dict) -> list[str]:
         """The frames hanging from ``name``, looking through frames between joints at one point."""

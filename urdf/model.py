@@ -73,7 +73,8 @@ class Joint:
     axis: Vec3 = (1.0, 0.0, 0.0)
     damping: float = 0.0
     role: str = ""
-    torque_limit: float = 0.0
+    torque_driven: bool = False  # by the action's torques (not an extension's servo, not a passive spring)
+    torque_limit: float = 0.0  # N m, derived by bipeds.urdf.actuators where torque_driven
     passive: bool = False
     stiffness: float = 0.0
 

@@ -14,7 +14,8 @@ models, controllers):
   (eq 4.31's rho); 0.1 at the hip and knee of the 3- and 4-link monopeds is the
   value with which the printed gains of 6.1.2 are reproduced, the 2-link gains
   of 6.1.1 are reproduced with none;
-* torque limits ``torque_limit`` [N m] (the thesis applied none);
+* ``torque_driven`` joints; their torque limits are derived from the body (the thesis applied none:
+  bipeds.urdf.actuators);
 * no joint limits (6.1.2: "the knee joint is allowed to bend backwards");
 * spherical foot pads of radius ``PAD_RADIUS`` whose lowest point lies at the
   distal end of the link, so the hip-to-ground distance equals the thesis leg
@@ -89,7 +90,7 @@ class Segment:
     joint: str | None = None
     attach: float | None = 0.0
     start: float = 0.0
-    torque_limit: float = 0.0
+    torque_driven: bool = False
     damping: float = 0.0
     kind: str = "revolute"  # or "prismatic" (kinematic leg extension)
     lateral: float = 0.0
@@ -225,7 +226,7 @@ def extension_leg(side: str, mass: float, length: float) -> tuple[Segment, ...]:
     """A rigid leg with a kinematic extension at its end (4.2.1-4.2.2's 2- and 3-link bodies)."""
     name = f"{side}_" if side else ""
     return (
-        Segment(f"{name}leg", mass, length, DOWN, "torso", f"{name}hip", 0.0, torque_limit=250.0, role="leg",
+        Segment(f"{name}leg", mass, length, DOWN, "torso", f"{name}hip", 0.0, torque_driven=True, role="leg",
                 side=side),
         Segment(f"{name}extension", EXTENSION_MASS, 0.0, DOWN, f"{name}leg", f"{name}leg_extension", None,
                 kind="prismatic", role="extension", side=side),
@@ -237,14 +238,14 @@ def knee_leg(side: str, thigh: tuple[float, float], shank: tuple[float, float],
     """Thigh and shank ((mass, length) each), and a foot lying forward of its ankle where given."""
     name = f"{side}_" if side else ""
     leg = (
-        Segment(f"{name}thigh", *thigh, DOWN, "torso", f"{name}hip", 0.0, torque_limit=250.0, damping=0.1,
+        Segment(f"{name}thigh", *thigh, DOWN, "torso", f"{name}hip", 0.0, torque_driven=True, damping=0.1,
                 role="thigh", side=side),
-        Segment(f"{name}shank", *shank, DOWN, f"{name}thigh", f"{name}knee", None, torque_limit=250.0, damping=0.1,
+        Segment(f"{name}shank", *shank, DOWN, f"{name}thigh", f"{name}knee", None, torque_driven=True, damping=0.1,
                 role="shank", side=side),
     )
     if foot:
         leg += (Segment(f"{name}foot", *foot, 0.0, f"{name}shank", f"{name}ankle", None, start=-FOOT_HEEL,
-                        torque_limit=60.0, damping=0.1, role="foot", side=side),)
+                        torque_driven=True, damping=0.1, role="foot", side=side),)
     return leg
 
 

@@ -83,7 +83,7 @@ class Body:
         # actuated joints in the link table's order: torque-driven revolutes, then the extensions' servos
         spec = {j.name: j for j in self.model.joints}
         spec = {j.name: j for j in self.model.joints}
-        actuated = [j for j in self.model.body_joints if j.role == "extension" or (j.torque_limit > 0 and not j.passive)]
+        actuated = [j for j in self.model.body_joints if j.role == "extension" or (j.torque_driven and not j.passive)]
         self.torque_joint_names = tuple(j.name for j in actuated if j.role != "extension")
         self.servo_joint_names = tuple(j.name for j in actuated if j.role == "extension")
         self.passive_joint_names = tuple(j.name for j in self.model.body_joints if j.passive)

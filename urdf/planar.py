@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+from bipeds.urdf.actuators import with_torque_limits
 from bipeds.urdf.model import PITCH_AXIS, BodyModel, Inertial, Joint, Link, Shape, mount_links, root_joint
 from bipeds.urdf.parameters import (ANKLE_MARGIN, BODY_COLOUR, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_RANGE, PAD_COLOUR,
                                      ROD_RADIUS, SIDE_COLOURS, BodyParameters, Segment)
@@ -64,7 +65,7 @@ def _segment_joint(body: BodyParameters, seg: Segment) -> Joint:
     if seg.kind == "prismatic":
         return Joint(seg.joint, "prismatic", parent.name, origin, axis=(seg.axis[0], 0.0, seg.axis[1]), role=role)
     return Joint(seg.joint, "revolute", parent.name, origin, axis=PITCH_AXIS, damping=seg.damping, role=role,
-                 torque_limit=seg.torque_limit)
+                 torque_driven=seg.torque_driven)
 
 
 def planar_model(body: BodyParameters) -> BodyModel:
@@ -87,4 +88,4 @@ def planar_model(body: BodyParameters) -> BodyModel:
                           Joint(f"{pad.name}_mount", "fixed", parent.name, (along * c + below * s, 0.0, along * s - below * c)),
                           "pad", parent.side))
     source = f"bipeds/urdf/bodies/{body.key.replace('-', '_')}.py ({body.name}: thesis {body.thesis})"
-    return BodyModel(body.name, body.plane, tuple(links), source)
+    return with_torque_limits(BodyModel(body.name, body.plane, tuple(links), source))

@@ -60,7 +60,7 @@ def virtual_leg(params: BodyParameters) -> BodyParameters:
             twin = params.segment("right_" + seg.name.removeprefix("left_"))
             seg = replace(seg, name=plain(seg.name), parent=plain(seg.parent), joint=plain(seg.joint),
                           mass=seg.mass + twin.mass, length=0.5 * (seg.length + twin.length),
-                          torque_limit=seg.torque_limit + twin.torque_limit, side="")
+                          side="")
         segments.append(seg)
     pads = tuple(replace(pad, name=plain(pad.name), parent=plain(pad.parent))
                  for pad in params.pads if params.segment(pad.parent).side == "left")

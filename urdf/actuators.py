@@ -1,0 +1,66 @@
+"""Joint torque limits derived from the body: ``TORQUE_LIMIT_WEIGHTS`` body weights at the joint's lever.
+
+The thesis applied no torque limits.  A torque-driven joint here exerts at most
+
+* a leg joint (one with a pad below it): ``TORQUE_LIMIT_WEIGHTS`` x the body's weight x the distance
+  from the joint to its farthest pad at the zero pose (a hip: the leg's length; a knee: the shank's;
+  an ankle: the foot's reach to heel or toe), the torque that holds the whole body at the end of that
+  lever;
+* any other joint (a waist, a shoulder): ``TORQUE_LIMIT_WEIGHTS`` x the weight of the links it carries x
+  the distance to their centre of mass.
+
+Three body weights covers what the thesis' controllers use on PyBullet (the reference report's peak
+torques): the walking reference allows itself two per joint (``TORQUE_CAP`` of
+bipeds.baselines.walking), and the 4-link monoped's landing of Table 6.6 needs 2.5 at the hip (77 N m;
+with two it falls).  Landings peak higher for a few milliseconds at the impact, which the limit clips
+without changing their outcome.  Full-scale random actions then flail the limbs, up to about 200 rad/s
+at a light foot, and topple the body.  The limits follow ``link_masses`` and ``link_lengths``; the
+env's ``torque_limits`` keyword replaces them per joint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from bipeds.urdf.kinematics import TreeKinematics
+from bipeds.urdf.model import BodyModel
+from bipeds.urdf.parameters import GRAVITY
+
+TORQUE_LIMIT_WEIGHTS = 3.0  # body weights at the joint's lever
+
+
+def with_torque_limits(model: BodyModel) -> BodyModel:
+    """``model`` with every torque-driven joint's ``torque_limit`` [N m] derived as the module docstring says."""
+    kinematics = TreeKinematics(model)
+    frames = kinematics.frames({})
+    children: dict[str, list[str]] = {}
+    for link in model.links:
+        if link.parent is not None:
+            children.setdefault(link.parent, []).append(link.name)
+
+    def distal(name: str) -> list[str]:
+        out = [name]
+        for child in children.get(name, ()):
+            out += distal(child)
+        return out
+
+    links = []
+    for link in model.links:
+        joint = link.joint
+        if joint is not None and joint.torque_driven:
+            below = [model.link(name) for name in distal(link.name)]
+            origin = frames[link.name][:3, 3]
+            pads = [frames[b.name][:3, 3] for b in below if b.role == "pad"]
+            if pads:
+                limit = kinematics.total_mass * max(float(np.linalg.norm(pad - origin)) for pad in pads)
+            else:
+                carried = [(b.inertial.mass, (frames[b.name] @ [*b.inertial.com, 1.0])[:3])
+                           for b in below if b.inertial is not None and b.inertial.mass > 0]
+                mass = sum(m for m, _ in carried)
+                com = sum(m * c for m, c in carried) / mass
+                limit = mass * float(np.linalg.norm(com - origin))
+            link = replace(link, joint=replace(joint, torque_limit=TORQUE_LIMIT_WEIGHTS * GRAVITY * limit))
+        links.append(link)
+    return replace(model, links=tuple(links))
