@@ -53,3 +53,19 @@ def test_a_quick_report_has_the_main_table_and_no_sweeps(tmp_path, monkeypatch):
     page = report.write_reference_report(tmp_path, episodes=2, media=False, workers=1, quick=True).read_text()
     assert "| `bipeds/M2D2Link-Balance-v0` | random | 2 |" in page and "| `bipeds/B2D5Link-Drop-v0` | thesis | 1 |" in page
     assert "## Limits" not in page and "## The thesis' ground model" not in page
+
+
+def test_the_reports_media_in_two_workers_match_one(tmp_path, monkeypatch):
+    """The filmed episodes run in worker processes; their outcomes and files do not depend on it."""
+    from bipeds.train import report
+
+    monkeypatch.setattr(report, "JOBS", [("m2d-2link", "drop"), ("b2d-5link", "balance")])
+    pages = []
+    for workers in (1, 2):
+        out = tmp_path / f"workers-{workers}"
+        text = report.write_reference_report(out, episodes=1, workers=workers, quick=True).read_text()
+        pages.append(text.split("## One episode per id")[1].split("_Python")[0])
+        assert (out / "M2D2Link-Drop-v0.gif").exists() and (out / "B2D5Link-Balance-v0-strip.png").exists()
+    assert pages[0] == pages[1] and "M2D2Link-Drop-v0` — thesis scenario (balanced" in pages[0]
+    for name in ("M2D2Link-Drop-v0-strip.png", "B2D5Link-Balance-v0.gif"):
+        assert (tmp_path / "workers-1" / name).read_bytes() == (tmp_path / "workers-2" / name).read_bytes()

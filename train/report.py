@@ -11,12 +11,10 @@ from __future__ import annotations
 
 import json
 import platform
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
 
 from bipeds.baselines import balance_gains, reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
@@ -161,6 +159,13 @@ def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
     return {"plot": plot.name, "strip": strip.name, "gif": animation.name, "scenario": scenario,
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance,
             "trace": trace.name if trace.exists() else None}
+
+
+def _media_job(job: tuple) -> dict:
+    """One id's filmed episode, its plots and GIF written into ``out``: a worker's job."""
+    eid, scenario, seed, out = job
+    register_all()
+    return _media(eid, scenario, seed, Path(out))
 
 
 def sweep_speed(result: dict, key: str) -> str:
@@ -325,11 +330,11 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
         results[f"{eid}:{stem}"] = result
         save(result, out / "data" / f"{eid.split('/')[1]}-{stem}.json")
         rows.append(f"| `{eid}` | {label} | {len(seeds)} | {result_cells(result)} | {walk_cells(result)} |")
-    if media:
-        for body, task in tqdm(JOBS, desc="media", disable=not sys.stderr.isatty()):
-            eid = env_id(body, task)
-            filmed = (*named_scenarios(body, task), "random")[0]  # the thesis scenario where there is one
-            media_rows.append((eid, is_walk(body, task), _media(eid, filmed, seed, out)))
+    if media:  # in this machine's processes (a Ray task would write its files on another machine)
+        filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out))
+                  for body, task in JOBS]  # the thesis scenario where there is one
+        media_rows = [(eid, is_walk(body, task), m) for (eid, *_), (body, task), m in
+                      zip(filmed, JOBS, run_jobs(_media_job, filmed, workers, None, "media"))]
     thesis_pads = evaluated[len(table):len(table) + len(ground)]
 
     lines = [
