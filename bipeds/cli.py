@@ -81,10 +81,22 @@ def _list(args) -> str:
         for key, body in RECORDS.items():
             model = body.models[0]
             tasks = ",".join(body.tasks) or "-"
-            lines.append(f"{key:16s} dof={model.dof:<3d} mount={model.mount:9s} tasks={tasks:32s} thesis {body.thesis}")
+            lines.append(f"{key:16s} dof={model.dof:<3d} mount={model.mount:9s} tasks={tasks:32s} thesis {body.thesis}"
+                         f"; torque limits N m: {_torque_limits_text(model)}")
         return "\n".join(lines)
     return "\n".join(f"{env_id(body, task):32s} body={body} task={task}"
                      for body, tasks in BODY_TASKS.items() for task in tasks)
+
+
+def _torque_limits_text(model) -> str:
+    """``hip 135, knee 72`` (a joint pair's limit once where left and right have the same)."""
+    limits = {j.name: round(j.torque_limit) for j in model.joints if j.torque_driven}
+    shown = {}
+    for name, limit in limits.items():
+        side, _, plain = name.partition("_")
+        twin = {"left": "right", "right": "left"}.get(side)
+        shown[plain if twin and limits.get(f"{twin}_{plain}") == limit else name] = limit
+    return ", ".join(f"{name} {limit}" for name, limit in shown.items())
 
 
 def _gains(args) -> str:
@@ -186,11 +198,30 @@ def _train(args) -> str:
     if args.out:
         check_writable(Path(args.out), "--out", folder=True)
     command = "bipeds " + " ".join(shlex.quote(a) for a in sys.argv[1:])
-    run_dir = train(args.env_id, seed=args.seed, run_dir=Path(args.out) if args.out else None,
+    if args.seeds is not None or args.ray is not None:
+        return _train_seeds(args, command)
+    run_dir = train(args.env_id, seed=args.seed or 0, run_dir=Path(args.out) if args.out else None,
                     overrides=_key_values(args.set, "--set"), config_path=Path(args.config or HYPERPARAMS),
                     resume=Path(args.resume) if args.resume else None,
                     progress=not args.no_progress and sys.stderr.isatty(), command=command)
     lines = [run_dir, ship(run_dir, args.env_id)] if args.ship else [run_dir]
+    return "\n".join(map(str, lines))
+
+
+def _train_seeds(args, command: str) -> str:
+    """``bipeds train --seeds ...`` / ``--ray``: one run per seed in worker processes or Ray tasks."""
+    from bipeds.train.agents import ship
+    from bipeds.train.training import HYPERPARAMS, best_run, train_seeds
+
+    if args.resume:
+        raise ValueError("--resume continues one run: it takes --seed, not --seeds or --ray")
+    seeds = args.seeds if args.seeds is not None else [args.seed or 0]
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"--seeds must not repeat a seed, got {seeds}")
+    folders = train_seeds(args.env_id, seeds, Path(args.out) if args.out else None, _key_values(args.set, "--set"),
+                          Path(args.config or HYPERPARAMS), command, args.workers, args.ray,
+                          progress=not args.no_progress)
+    lines = [*folders, ship(best_run(folders), args.env_id)] if args.ship else folders
     return "\n".join(map(str, lines))
 
 
@@ -234,12 +265,12 @@ def _report(args) -> str:
     return "\n".join(map(str, written))
 
 
-def _parallel_options(command) -> None:
-    """``--workers`` and ``--ray``: where the episodes run (the figures do not depend on it)."""
+def _parallel_options(command, jobs: str = "episodes") -> None:
+    """``--workers`` and ``--ray``: where the ``jobs`` run (the results do not depend on it)."""
     command.add_argument("--workers", type=_at_least(1), default=os.cpu_count() or 1,
-                         help="worker processes for the episodes (default: the cores); results do not depend on it")
+                         help=f"worker processes for the {jobs} (default: the cores); results do not depend on it")
     command.add_argument("--ray", metavar="ADDRESS",
-                         help="run the episodes as Ray tasks on the cluster at ADDRESS ('auto': the one this machine "
+                         help=f"the {jobs} as Ray tasks on the cluster at ADDRESS ('auto': the one this machine "
                               "joined with `ray start`); needs pip install -e '.[ray]'")
 
 
@@ -278,12 +309,18 @@ def _parser() -> Parser:
 
     training = sub.add_parser("train", help="train PPO (stable-baselines3) on an id")
     training.add_argument("env_id", type=_env_id)
-    training.add_argument("--seed", type=_at_least(0), default=0)
+    seeding = training.add_mutually_exclusive_group()
+    seeding.add_argument("--seed", type=_at_least(0), help="the run's seed (default 0)")
+    seeding.add_argument("--seeds", type=_at_least(0), nargs="+", metavar="SEED",
+                         help="one run per seed, in --workers processes or as --ray tasks")
+    _parallel_options(training, "training runs (one per seed)")
     training.add_argument("--config", help="hyperparameter YAML keyed by id (default: bipeds/train/hyperparams.yaml)")
     training.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="override hyperparameters")
-    training.add_argument("--out", help="run folder (default runs/<Id>-seed<S>)")
+    training.add_argument("--out", help="run folder (default runs/<Id>-seed<S>); with --seeds or --ray, the folder "
+                                        "that holds the runs' <Id>-seed<S> folders (default runs/)")
     training.add_argument("--resume", help="checkpoint .zip to continue from (its vecnormalize.pkl beside it)")
-    training.add_argument("--ship", action="store_true", help="copy the trained agent into the shipped agents")
+    training.add_argument("--ship", action="store_true", help="copy the trained agent into the shipped agents "
+                                                              "(with --seeds: the run that evaluated best)")
     training.add_argument("--no-progress", action="store_true", help="no progress bar (there is none off a terminal)")
     training.set_defaults(func=_train)
 

@@ -107,6 +107,17 @@ def test_bad_numbers_and_names_are_usage_errors(capfd, args, message):
     assert fails(capfd, "eval", ID, *args).startswith(f"bipeds eval: {message}")
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--seeds", "0", "0"], "--seeds must not repeat a seed, got [0, 0]"),
+    (["--seeds", "0", "1", "--resume", "x.zip"], "--resume continues one run: it takes --seed, not --seeds or --ray"),
+    (["--seed", "0", "--seeds", "1"], "argument --seeds: not allowed with argument --seed"),
+    (["--seeds", "0", "--set", "n_envs=0"], "n_envs must be a positive integer, got 0"),
+])
+def test_bad_seed_runs_are_usage_errors_before_any_training(capfd, monkeypatch, args, message):
+    monkeypatch.setattr("bipeds.train.training.train", lambda *args, **kwargs: pytest.fail("trained"))
+    assert message in fails(capfd, "train", ID, *args)
+
+
 @pytest.mark.parametrize("where, message", [
     ("file/x.json", "cannot write into {tmp}/file, a file, not a folder"),
     ("file/deeper/x.json", "cannot write into {tmp}/file/deeper (Not a directory)"),

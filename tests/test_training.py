@@ -6,7 +6,7 @@ import yaml
 
 from bipeds.train.evaluate import evaluate
 from bipeds.train.policies import load_agent
-from bipeds.train.training import load_config, train
+from bipeds.train.training import best_run, load_config, train, train_seeds
 
 SMOKE = {"total_timesteps": 256, "n_steps": 128, "batch_size": 64, "n_epochs": 2, "eval_freq": 128,
          "eval_episodes": 1, "checkpoint_freq": 128, "n_envs": 2}
@@ -73,3 +73,43 @@ def test_ship_copies_the_best_evaluated_agent(run_dir, tmp_path):
     config = yaml.safe_load((target / "config.yaml").read_text())
     assert config["command"] == "pytest smoke" and config["shipped"]["timesteps"] in (128, 256)
     assert (target / "model.zip").read_bytes() == (run_dir / "best" / "model.zip").read_bytes()
+
+
+def _weights(run_dir):
+    from stable_baselines3 import PPO
+
+    return {k: v.numpy() for k, v in PPO.load(run_dir / "model.zip", device="cpu").policy.state_dict().items()}
+
+
+def _same_runs(first, second):
+    for a, b in zip(first, second):
+        assert a.name == b.name and {p.name for p in a.iterdir()} == {p.name for p in b.iterdir()}
+        wa, wb = _weights(a), _weights(b)
+        assert all(np.array_equal(wa[k], wb[k]) for k in wa)
+        assert (a / "learning_curve.csv").read_text().splitlines()[1].split(",")[2] == \
+            (b / "learning_curve.csv").read_text().splitlines()[1].split(",")[2]  # the evaluated return
+
+
+@pytest.fixture(scope="module")
+def one_process_seeds(tmp_path_factory):
+    return train_seeds("bipeds/M2D2Link-Balance-v0", [0, 1], tmp_path_factory.mktemp("seeds"), SMOKE, progress=False)
+
+
+def test_seeds_train_in_worker_processes_as_in_one(one_process_seeds, tmp_path):
+    assert [p.name for p in one_process_seeds] == ["M2D2Link-Balance-v0-seed0", "M2D2Link-Balance-v0-seed1"]
+    assert {"config.yaml", "model.zip", "vecnormalize.pkl", "learning_curve.csv", "best"} <= \
+        {p.name for p in one_process_seeds[0].iterdir()}
+    assert not np.array_equal(*(_weights(p)["action_net.weight"] for p in one_process_seeds))  # two seeds differ
+    _same_runs(one_process_seeds, train_seeds("bipeds/M2D2Link-Balance-v0", [0, 1], tmp_path, SMOKE, workers=2,
+                                              progress=False))
+    assert best_run(one_process_seeds) in one_process_seeds
+
+
+def test_seeds_train_as_ray_tasks_as_in_one_process(one_process_seeds, tmp_path):
+    ray = pytest.importorskip("ray", reason="Ray is not installed (pip install -e '.[ray]')")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        on_ray = train_seeds("bipeds/M2D2Link-Balance-v0", [0, 1], tmp_path, SMOKE, ray="auto", progress=False)
+    finally:
+        ray.shutdown()
+    _same_runs(one_process_seeds, on_ray)

@@ -29,7 +29,7 @@ bipeds/M2D3Link-Balance-v0: {total_timesteps: 600000}
 bipeds/M2D4Link-Drop-v0: {total_timesteps: 600000}
 bipeds/M2D4Link-Balance-v0: {total_timesteps: 600000}
 # the bipeds stand with a few N m at the hips: exploration std 0.06 of the
-# 115-127 N m hip limit (7.5 N m) instead of 0.22 (26 N m) lets them keep their feet
+# 115-135 N m hip limit (7-8 N m) instead of 0.22 (25-30 N m) lets them keep their feet
 bipeds/B2D5Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}

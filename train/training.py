@@ -12,6 +12,9 @@ from __future__ import annotations
 import copy
 import csv
 import functools
+import io
+import tarfile
+import tempfile
 import time
 from pathlib import Path
 
@@ -130,3 +133,51 @@ def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: di
     env.close()
     eval_env.close()
     return run_dir
+
+
+def train_seeds(env_id: str, seeds, out: Path | None = None, overrides: dict | None = None,
+                config_path: Path = HYPERPARAMS, command: str = "", workers: int = 1, ray: str | None = None,
+                progress: bool = True) -> list[Path]:
+    """One :func:`train` run per seed, in ``workers`` processes or as Ray tasks on the cluster at ``ray``
+    (:mod:`bipeds.train.parallel`); each run folder is packed where it ran and unpacked here into
+    ``out/<Id>-seed<S>`` (default ``runs/``), so a cluster needs no shared file system.  A run is the same
+    wherever it ran: PPO is seeded, and every process steps its envs with one torch thread."""
+    from bipeds.train.parallel import run_jobs
+
+    load_config(env_id, config_path, overrides)  # a bad hyperparameter fails here, before any run starts
+    jobs = [(env_id, int(seed), overrides, Path(config_path).read_text(), command) for seed in seeds]
+    folders = []
+    for (_, seed, *_), packed in zip(jobs, run_jobs(_train_job, jobs, workers, ray, f"training {env_id}", progress)):
+        run_dir = Path(out or "runs") / f"{env_id.split('/')[-1]}-seed{seed}"
+        run_dir.mkdir(parents=True, exist_ok=True)
+        with tarfile.open(fileobj=io.BytesIO(packed), mode="r:gz") as archive:
+            # the data filter (Python 3.10.12+) refuses links and paths out of the folder
+            archive.extractall(run_dir, **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
+        folders.append(run_dir)
+    return folders
+
+
+def _train_job(job: tuple) -> bytes:
+    """One seed's run, trained in a temporary folder and returned as a gzipped tar of it."""
+    env_id, seed, overrides, config_text, command = job
+    with tempfile.TemporaryDirectory(prefix="bipeds-train-") as folder:
+        config_path = Path(folder) / "hyperparams.yaml"
+        config_path.write_text(config_text)
+        run_dir = train(env_id, seed, Path(folder) / "run", overrides, config_path, progress=False, command=command)
+        packed = io.BytesIO()
+        with tarfile.open(fileobj=packed, mode="w:gz") as archive:
+            for path in sorted(run_dir.rglob("*")):
+                archive.add(path, arcname=str(path.relative_to(run_dir)), recursive=False)
+        return packed.getvalue()
+
+
+def best_run(run_dirs: list[Path]) -> Path:
+    """The run whose best evaluated agent did best (success, then return, as :class:`LearningCurve` ranks)."""
+    def score(run_dir: Path) -> tuple[float, float]:
+        selection = Path(run_dir) / "best" / "selection.yaml"
+        if not selection.exists():
+            return -1.0, -np.inf
+        chosen = yaml.safe_load(selection.read_text())
+        return float(chosen["success_rate"]), float(chosen["return_mean"])
+
+    return max(run_dirs, key=score)

@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 1323.2656493999998
-  success_rate: 1.0
-  timesteps: 320000
+  return_mean: 536.322782
+  success_rate: 0.2
+  timesteps: 260000
