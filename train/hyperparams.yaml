@@ -32,4 +32,6 @@ bipeds/M2D4Link-Balance-v0: {total_timesteps: 600000}
 # 115-135 N m hip limit (7-8 N m) instead of 0.22 (25-30 N m) lets them keep their feet
 bipeds/B2D5Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
+# the walkers learn their gait between 300k and 1M steps
+bipeds/B2D5Link-Walk-v0: {total_timesteps: 1200000}
 bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}
