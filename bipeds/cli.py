@@ -267,7 +267,8 @@ def _report(args) -> str:
         from bipeds.train.comparison import write_comparison
 
         pages["comparison"] = lambda folder: write_comparison(folder, episodes=args.ppo_episodes,
-                                                              media=not args.no_media)
+                                                              media=not args.no_media, workers=args.workers,
+                                                              ray=args.ray)
     written = []
     for name, write in pages.items():
         with staged(out / name) as folder:  # renamed into place once complete

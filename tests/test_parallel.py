@@ -69,3 +69,14 @@ def test_the_reports_media_in_two_workers_match_one(tmp_path, monkeypatch):
     assert pages[0] == pages[1] and "M2D2Link-Drop-v0` — thesis scenario (balanced" in pages[0]
     for name in ("M2D2Link-Drop-v0-strip.png", "B2D5Link-Balance-v0.gif"):
         assert (tmp_path / "workers-1" / name).read_bytes() == (tmp_path / "workers-2" / name).read_bytes()
+
+
+def test_the_comparison_in_two_workers_matches_one_and_names_the_ids_without_an_agent(tmp_path, monkeypatch):
+    from bipeds.train import comparison
+
+    monkeypatch.setattr(comparison, "shipped_ids", lambda: ["bipeds/M2D4Link-Balance-v0"])
+    pages = [comparison.write_comparison(tmp_path / str(workers), episodes=2, media=False, workers=workers)
+             .read_text() for workers in (1, 2)]
+    assert pages[0] == pages[1]
+    assert "| `bipeds/M2D4Link-Balance-v0` | PPO |" in pages[0]
+    assert "No agent is shipped yet for 44 of the 45 ids: `M2D2Link-Drop-v0`" in pages[0]

@@ -21,6 +21,7 @@ import yaml  # noqa: E402
 from tqdm import tqdm  # noqa: E402
 
 from bipeds.baselines import reference_policy  # noqa: E402
+from bipeds.envs.registry import registered_ids  # noqa: E402
 from bipeds.train.agents import agent_dir, shipped_ids  # noqa: E402
 from bipeds.train.evaluate import evaluate, save  # noqa: E402
 from bipeds.train.plots import episode_media  # noqa: E402
@@ -72,16 +73,18 @@ def _row(eid, name, result):
             f" | {economy_cells(result)} |")
 
 
-def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20, media: bool = True) -> Path:
-    """Evaluate every shipped agent against the reference policy; writes ``out/README.md``."""
+def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20, media: bool = True,
+                     workers: int = 1, ray: str | None = None) -> Path:
+    """Evaluate every shipped agent against the reference policy (the episodes in ``workers`` processes or as
+    Ray tasks on the cluster at ``ray``; the figures do not depend on where); writes ``out/README.md``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     seeds = list(range(HELD_OUT_SEED, HELD_OUT_SEED + episodes))
     table, budget, sections = [], [], []
     for eid in tqdm(shipped_ids(), desc="PPO vs reference"):
         stem = eid.split("/")[-1]
-        reference = evaluate(eid, reference_policy, seeds, progress=False)
-        ppo = evaluate(eid, policy_factory("ppo"), seeds, progress=False)
+        reference = evaluate(eid, reference_policy, seeds, progress=False, workers=workers, ray=ray)
+        ppo = evaluate(eid, policy_factory("ppo"), seeds, progress=False, workers=workers, ray=ray)
         save(reference, out / "data" / f"{stem}-reference.json")
         save(ppo, out / "data" / f"{stem}-ppo.json")
         table += [_row(eid, "reference", reference), _row(eid, "PPO", ppo)]
@@ -124,8 +127,11 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
         "command |", "|---|---|---|---|---|---|---|", *budget, "",
         "## Learning curves and one held-out episode per agent", "", *sections,
     ]
-    if not shipped_ids():
-        lines.insert(2, "No shipped agents yet: train one with `bipeds train <id> --ship`.\n")
+    untrained = [eid for eid in registered_ids() if eid not in shipped_ids()]
+    if untrained:
+        lines.insert(2, f"No agent is shipped yet for {len(untrained)} of the {len(registered_ids())} ids: "
+                        + ", ".join(f"`{eid.split('/')[-1]}`" for eid in untrained) + ".  Train one with "
+                        "`bipeds train <id> --ship`.\n")
     path = out / "README.md"
     path.write_text("\n".join(lines))
     return path
