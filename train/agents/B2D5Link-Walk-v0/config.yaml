@@ -1,12 +1,13 @@
 env_id: bipeds/B2D5Link-Walk-v0
 seed: 0
-command: bipeds train bipeds/B2D5Link-Walk-v0 --seed 0 --ship --no-progress
+command: bipeds train bipeds/B2D5Link-Walk-v0 --seed 0 --out runs/B2D5Link-Walk-v0-seed0-1.2M
+  --ship --no-progress
 resumed_from: null
 hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 400000
+  total_timesteps: 1200000
   policy: MlpPolicy
   net_arch:
   - 64
@@ -24,6 +25,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 536.322782
-  success_rate: 0.2
-  timesteps: 260000
+  return_mean: 1422.2363626
+  success_rate: 1.0
+  timesteps: 880000

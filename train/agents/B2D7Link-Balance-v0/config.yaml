@@ -11,7 +11,7 @@ hyperparameters:
   net_arch:
   - 64
   - 64
-  log_std_init: -3.5
+  log_std_init: -2.8
   learning_rate: 0.0003
   n_steps: 1024
   batch_size: 128
@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 599.7157577
+  return_mean: 599.9665349
   success_rate: 1.0
-  timesteps: 580000
+  timesteps: 220000

@@ -1,7 +1,6 @@
 env_id: bipeds/B2D7Link-Walk-v0
 seed: 0
-command: bipeds train bipeds/B2D7Link-Walk-v0 --seed 0 --set total_timesteps=1200000
-  --out runs/B2D7Link-Walk-v0-seed0-1.2M --no-progress
+command: bipeds train bipeds/B2D7Link-Walk-v0 --seed 0 --ship --no-progress
 resumed_from: null
 hyperparameters:
   n_envs: 2
@@ -25,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 1405.6770758
+  return_mean: 1429.3710467
   success_rate: 1.0
-  timesteps: 1200000
+  timesteps: 1120000

@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 505.3204089000001
+  return_mean: 504.68291510000006
   success_rate: 0.0
-  timesteps: 540000
+  timesteps: 600000

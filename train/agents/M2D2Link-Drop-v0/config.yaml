@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 192.13370500000002
+  return_mean: 307.19702420000004
   success_rate: 0.0
-  timesteps: 520000
+  timesteps: 280000

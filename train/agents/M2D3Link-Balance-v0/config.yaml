@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 419.47447700000004
-  success_rate: 0.4
+  return_mean: 569.8507576
+  success_rate: 0.3
   timesteps: 600000

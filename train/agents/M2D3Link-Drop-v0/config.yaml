@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 139.35750760000002
-  success_rate: 0.0
-  timesteps: 80000
+  return_mean: 498.89238050000006
+  success_rate: 0.1
+  timesteps: 580000

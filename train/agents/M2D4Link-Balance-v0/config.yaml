@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 597.4533748
+  return_mean: 599.9178798
   success_rate: 1.0
-  timesteps: 300000
+  timesteps: 520000

@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 510.2141076
-  success_rate: 0.6
-  timesteps: 580000
+  return_mean: 572.0212789
+  success_rate: 1.0
+  timesteps: 600000
