@@ -31,7 +31,8 @@ CAMERA_DISTANCE, CAMERA_HEIGHT, CAMERA_EYE_HEIGHT = 5.0, 1.4, 0.02  # m
 # a spatial body is seen obliquely from the front and from above, both legs and the ground's plane in view
 CAMERA_SPATIAL_YAW, CAMERA_SPATIAL_PITCH = 120.0, -20.0  # deg round from the planar side view, and downward
 CAMERA_PITCH = math.degrees(math.asin((CAMERA_HEIGHT - CAMERA_EYE_HEIGHT) / CAMERA_DISTANCE))  # deg, upward
-MAX_RATE = 1000.0  # m/s or rad/s: a state faster than this has run away (random actions stay below 300)
+MAX_RATE = 1000.0  # m/s or rad/s: a state faster than this has run away (PyBullet's integration diverges
+# a step after a light link passes a few hundred rad/s)
 # PyBullet's own clamp on joint speeds (its default, 100 rad/s, is reached by a light foot flailing): above
 # MAX_RATE, so that a runaway shows rather than being clamped
 MAX_JOINT_VELOCITY = 10 * MAX_RATE
@@ -64,7 +65,7 @@ class BipedEnv(gym.Env):
 
     **Action** (``Box(-1, 1)``): one entry per actuated revolute joint (in
     ``torque_joint_names`` order, scaled by the body's ``torque_limits`` in
-    N m: two body weights at each joint's lever (bipeds.urdf.actuators), or per joint the
+    N m: three body weights at each joint's lever (bipeds.urdf.actuators), or per joint the
     ``torque_limits`` keyword's),
     then one per kinematic leg extension (-1 .. 0 .. 1 mapped linearly
     onto its travel ``EXTENSION_RANGE``, 0 = no extension, servoed in position).

@@ -13,9 +13,9 @@ Three body weights covers what the thesis' controllers use on PyBullet (the refe
 torques): the walking reference allows itself two per joint (``TORQUE_CAP`` of
 bipeds.baselines.walking), and the 4-link monoped's landing of Table 6.6 needs 2.5 at the hip (77 N m;
 with two it falls).  Landings peak higher for a few milliseconds at the impact, which the limit clips
-without changing their outcome.  Full-scale random actions then flail the limbs, up to about 200 rad/s
-at a light foot, and topple the body.  The limits follow ``link_masses`` and ``link_lengths``; the
-env's ``torque_limits`` keyword replaces them per joint.
+without changing their outcome.  Full-scale random actions then flail the limbs (a light foot or shank
+reaches a few hundred rad/s) and topple the body.  The limits follow ``link_masses`` and
+``link_lengths``; the env's ``torque_limits`` keyword replaces them per joint.
 """
 
 from __future__ import annotations
