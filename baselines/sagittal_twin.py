@@ -57,9 +57,9 @@ class SagittalTwinReference:
         self._planar_joints = tuple(j.name for j in model.movable_joints)
         names = ([f"q_{j}" for j in self._planar_joints] + [f"qd_{j}" for j in self._planar_joints]
                  + [f"contact_{link.name}" for link in model.pads])
-        torque_names = tuple(j.name for j in model.body_joints if j.torque_driven)
-        self._planar_limits = np.array([next(j.torque_limit for j in model.joints if j.name == n)
-                                        for n in torque_names])
+        driven = [j for j in model.body_joints if j.torque_driven]
+        torque_names = tuple(j.name for j in driven)
+        self._planar_limits = np.array([j.torque_limit for j in driven])
         twin = DoubleSupportReference if planar.legs else MonopedReference
         self.planar = twin(planar, names, torque_names, self._planar_limits, base.dt)
         # a spatial joint turning about the planar pitch axis counts as the twin's joint, one about the

@@ -36,6 +36,7 @@ MAX_RATE = 1000.0  # m/s or rad/s: a state faster than this has run away (PyBull
 # PyBullet's own clamp on joint speeds (its default, 100 rad/s, is reached by a light foot flailing): above
 # MAX_RATE, so that a runaway shows rather than being clamped
 MAX_JOINT_VELOCITY = 10 * MAX_RATE
+BLOW_UP_REASON = "physics blow-up: non-finite or runaway joint state"  # info["termination_reason"]
 MAX_REWARD_WEIGHT = 1e6  # weights are normalised to sum to 1; this only keeps them finite
 MIN_TORQUE_LIMIT, MAX_TORQUE_LIMIT = 0.01, 1e4  # N m a torque_limits entry may be
 
@@ -289,7 +290,7 @@ class BipedEnv(gym.Env):
 
         finite = bool(np.isfinite(reading.q).all() and np.isfinite(reading.qd).all())
         if not (finite and np.abs(reading.qd).max() <= MAX_RATE):
-            reason = "physics blow-up: non-finite or runaway joint state"
+            reason = BLOW_UP_REASON
             state = None
             weighted = dict.fromkeys(self.reward_weights, 0.0)
             extras = {}

@@ -81,7 +81,8 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
     out.mkdir(parents=True, exist_ok=True)
     seeds = list(range(HELD_OUT_SEED, HELD_OUT_SEED + episodes))
     table, budget, sections = [], [], []
-    for eid in tqdm(shipped_ids(), desc="PPO vs reference"):
+    agent_ids = shipped_ids()
+    for eid in tqdm(agent_ids, desc="PPO vs reference"):
         stem = eid.split("/")[-1]
         reference = evaluate(eid, reference_policy, seeds, progress=False, workers=workers, ray=ray)
         ppo = evaluate(eid, policy_factory("ppo"), seeds, progress=False, workers=workers, ray=ray)
@@ -127,9 +128,10 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
         "command |", "|---|---|---|---|---|---|---|", *budget, "",
         "## Learning curves and one held-out episode per agent", "", *sections,
     ]
-    untrained = [eid for eid in registered_ids() if eid not in shipped_ids()]
+    ids = registered_ids()
+    untrained = [eid for eid in ids if eid not in agent_ids]
     if untrained:
-        lines.insert(2, f"No agent is shipped yet for {len(untrained)} of the {len(registered_ids())} ids: "
+        lines.insert(2, f"No agent is shipped yet for {len(untrained)} of the {len(ids)} ids: "
                         + ", ".join(f"`{eid.split('/')[-1]}`" for eid in untrained) + ".  Train one with "
                         "`bipeds train <id> --ship`.\n")
     path = out / "README.md"

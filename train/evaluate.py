@@ -18,6 +18,7 @@ import numpy as np
 from tqdm import tqdm
 
 import bipeds.envs  # noqa: F401  (registers the ids)
+from bipeds.envs.env import BLOW_UP_REASON
 from bipeds.envs.registry import register_all
 from bipeds.train.parallel import run_jobs
 from bipeds.urdf.parameters import GRAVITY
@@ -208,7 +209,7 @@ def summarise(env_id: str, env_kwargs: dict, episodes: list[dict]) -> dict:
         "time_to_balance_mean": float(balance_times.mean()) if len(balance_times) else None,
         "time_to_balance_std": float(balance_times.std()) if len(balance_times) else None,
         "falls": int(sum(e["fell"] for e in episodes)),
-        "blow_ups": int(sum((e["termination_reason"] or "").startswith("physics blow-up") for e in episodes)),
+        "blow_ups": int(sum(e["termination_reason"] == BLOW_UP_REASON for e in episodes)),
         "duration_median": float(np.median([e["duration"] for e in episodes])) if episodes else 0.0,
         "energy_mean": float(np.mean([e["energy"] for e in episodes])) if episodes else 0.0,
         "energy_std": float(np.std([e["energy"] for e in episodes])) if episodes else 0.0,
