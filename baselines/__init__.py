@@ -1,6 +1,7 @@
 """Reference policies: the thesis' model-based controllers (chapter 5)."""
 
 from bipeds.baselines.biped_balance import DoubleSupportReference, SingleSupportReference
+from bipeds.baselines.hopping import HoppingReference
 from bipeds.baselines.lqr import BalanceGains, balance_gains
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.urdf.bodies import record
@@ -8,7 +9,7 @@ from bipeds.urdf.bodies import record
 
 def reference_policy(env):
     """The reference policy for a (possibly wrapped) bipeds environment:
-    the monopeds' landing + LQR, a biped's virtual-leg (both feet) or
+    the monopeds' landing + LQR and Raibert hopping for their walk, incline and stairs, a biped's virtual-leg (both feet) or
     one-foot LQR for drop and balance, the walking state machine for
     walk, incline and stairs, and a spatial body's sagittal and frontal
     LQRs with its 5.6.2 landing in both planes."""
@@ -21,6 +22,8 @@ def reference_policy(env):
         from bipeds.baselines.spatial_balance import SpatialReference
 
         design, make = "the sagittal and frontal LQRs on the pinned spatial model (5.11, 6.4)", SpatialReference.for_env
+    elif not base.params.legs and base.task.walks:
+        design, make = "Raibert's three-part hopping controller (ref [111])", HoppingReference.for_env
     elif not base.params.legs:
         design, make = "the monoped's landing and pinned-foot LQR (5.6.2, 6.1)", MonopedReference.for_env
     elif base.task.reference == "walking":
@@ -42,5 +45,5 @@ def reference_policy(env):
                          f"parameters: {error}") from None
 
 
-__all__ = ["BalanceGains", "DoubleSupportReference", "MonopedReference", "SingleSupportReference",
+__all__ = ["BalanceGains", "DoubleSupportReference", "HoppingReference", "MonopedReference", "SingleSupportReference",
            "balance_gains", "reference_policy"]

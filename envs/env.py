@@ -7,6 +7,7 @@ import math
 import os
 import sys
 import tempfile
+import warnings
 
 import gymnasium as gym
 import numpy as np
@@ -49,6 +50,13 @@ def has_display() -> bool:
 def make_env(**kwargs) -> "BipedEnv":
     """The registered ids' entry point: a plain function, so that the env, not Gymnasium's ``make``,
     checks ``render_mode`` (``make`` string-handles it before the env sees it)."""
+    return BipedEnv(**kwargs)
+
+
+def make_deprecated_env(old_id: str, new_id: str, **kwargs) -> "BipedEnv":
+    """The entry point of a renamed id: the env it still makes, with a deprecation warning."""
+    warnings.warn(f"{old_id} is deprecated: it is the drop onto a slope, now {new_id}; the monopeds' Incline is "
+                  f"the hop up or down the slope (-Incline-v1)", DeprecationWarning, stacklevel=2)
     return BipedEnv(**kwargs)
 
 

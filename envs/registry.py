@@ -1,22 +1,32 @@
-"""The ``bipeds/<Body>-<Task>-v0`` ids, generated from the body records, and ``make``.
+"""The ``bipeds/<Body>-<Task>-v<N>`` ids, generated from the body records, and ``make``.
 
 Each body's record (:mod:`bipeds.urdf.bodies`) lists its tasks and the task class each
 stands for; body names are the thesis' program names (Appendix C) in CamelCase
-(``m2d-2link`` -> ``M2D2Link``), task names capitalised (``drop`` -> ``Drop``).  The
-time limit is ``max_episode_steps`` control steps: the task's duration at the default
-control period (``physics_dt * frame_skip`` = 1/120 s).
+(``m2d-2link`` -> ``M2D2Link``), task names too (``drop`` -> ``Drop``, ``slope_drop`` ->
+``SlopeDrop``).  The time limit is ``max_episode_steps`` control steps: the task's duration
+at the default control period (``physics_dt * frame_skip`` = 1/120 s).
+
+Versions: every id is ``v0`` except the monopeds' hop up or down a slope,
+``<Monoped>-Incline-v1``.  Their ``Incline-v0`` was the drop onto a slope, now
+``<Monoped>-SlopeDrop-v0``; ``Incline-v0`` still makes that drop, with a deprecation
+warning (and Gymnasium's own, that a newer version exists).
 """
 
 from __future__ import annotations
 
 import gymnasium as gym
 
-from bipeds.envs.tasks import Balance, Drop, Incline, Task
+from bipeds.envs.hopping import Hop, InclineHop, StairsHop
+from bipeds.envs.tasks import Balance, Drop, SlopeDrop, Task
 from bipeds.envs.walking import InclineWalk, StairsWalk, Walk
 from bipeds.urdf.bodies import RECORDS, record
 
 DEFAULT_DT = 2.0 / 240.0
-TASK_CLASSES: dict[str, type[Task]] = {t.__name__: t for t in (Drop, Balance, Incline, Walk, InclineWalk, StairsWalk)}
+TASK_CLASSES: dict[str, type[Task]] = {t.__name__: t for t in (Drop, Balance, SlopeDrop, Walk, InclineWalk, StairsWalk,
+                                                               Hop, InclineHop, StairsHop)}
+TASK_VERSIONS = {"InclineHop": 1}  # an id's version by its task class (others: 0)
+# ids whose task was renamed: id -> (the task it still makes, the id it is now)
+DEPRECATED = {"Incline-v0": ("slope_drop", "SlopeDrop-v0")}
 # every body with tasks, and its task names in the record's order
 BODY_TASKS: dict[str, tuple[str, ...]] = {key: tuple(r.tasks) for key, r in RECORDS.items() if r.tasks}
 
@@ -47,7 +57,19 @@ def body_id_name(body: str) -> str:
 
 def env_id(body: str, task: str) -> str:
     """The registered id of ``body`` on ``task``."""
-    return f"bipeds/{body_id_name(body)}-{task.capitalize()}-v0"
+    version = TASK_VERSIONS.get(record(body).tasks[task], 0) if task in record(body).tasks else 0
+    return f"bipeds/{body_id_name(body)}-{task.title().replace('_', '')}-v{version}"
+
+
+def deprecated_ids() -> dict[str, tuple[str, str, str]]:
+    """Registered ids kept for their old task: id -> (body, task it makes, its id now)."""
+    out = {}
+    for body, tasks in BODY_TASKS.items():
+        for old, (task, new) in DEPRECATED.items():
+            old_id = f"bipeds/{body_id_name(body)}-{old}"
+            if task in tasks and old_id not in registered_ids():
+                out[old_id] = (body, task, f"bipeds/{body_id_name(body)}-{new}")
+    return out
 
 
 def registered_ids() -> list[str]:
@@ -65,6 +87,11 @@ def register_all() -> None:
             if env_id(body, task) not in gym.registry:
                 gym.register(env_id(body, task), entry_point="bipeds.envs.env:make_env",
                              kwargs={"body": body, "task": task}, max_episode_steps=max_episode_steps(body, task))
+    for old_id, (body, task, new_id) in deprecated_ids().items():
+        if old_id not in gym.registry:
+            gym.register(old_id, entry_point="bipeds.envs.env:make_deprecated_env",
+                         kwargs={"body": body, "task": task, "old_id": old_id, "new_id": new_id},
+                         max_episode_steps=max_episode_steps(body, task))
 
 
 def make(body: str, task: str, **kwargs) -> gym.Env:

@@ -20,8 +20,9 @@ step; success and falling are defined once, in :mod:`bipeds.envs.posture`.
   balances on its left leg about eq 5.26's tilted equilibrium (6.2.4, its
   ``single_support_pose``); ``"thesis"`` starts it off that equilibrium by
   Table 6.14's offsets and rates.
-* ``incline`` (6.1): ``drop`` onto a slope (``slope_deg`` defaults to 5);
-  the bipeds' incline is a walk (:mod:`bipeds.envs.walking`).
+* ``slope_drop`` (6.1): ``drop`` onto a slope (``slope_deg`` defaults to 5);
+  the monopeds' and bipeds' ``incline`` is a hop or walk up or down it
+  (:mod:`bipeds.envs.hopping`, :mod:`bipeds.envs.walking`).
 
 A spatial body drops and balances the same way in 3D: its random poses perturb
 the base's roll, pitch and yaw as well as the joints, a drop adds ``vy_range``
@@ -238,10 +239,10 @@ class Drop(Task):
         return q, np.zeros(len(body.velocity_names))
 
 
-class Incline(Drop):
+class SlopeDrop(Drop):
     """A drop onto a slope (6.1: "dropping onto an inclined surface")."""
 
-    name = "incline"
+    name = "slope_drop"
     default_slope_deg = 5.0
 
 
@@ -354,4 +355,4 @@ class Balance(Task):
         return self._stand(body, terrain, q, qd)
 
 
-TASKS: dict[str, type[Task]] = {t.name: t for t in (Drop, Balance, Incline)}
+TASKS: dict[str, type[Task]] = {t.name: t for t in (Drop, Balance, SlopeDrop)}

@@ -55,18 +55,21 @@ class Walk(Task):
     reference = "walking"
     duration = 12.0
     reward_weights = WALK_REWARD_WEIGHTS
+    speed_range = SPEED_RANGE
 
     def __init__(self, scenario: str = "random", target_speed: float = 0.5, distance: float | None = None,
                  speed_change=None, reset_noise_scale: float = 0.01):
         super().__init__(scenario, reset_noise_scale)
-        self.target_speed = checked_number("target_speed", target_speed, *SPEED_RANGE)
+        self.target_speed = checked_number("target_speed", target_speed, *self.speed_range)
         if speed_change is not None:
             if not isinstance(speed_change, (tuple, list)) or len(speed_change) != 2:
                 raise TypeError(f"speed_change must be None or a (time, speed) pair, got {speed_change!r}")
             speed_change = (checked_number("speed_change time", speed_change[0], 0.0, self.duration),
-                            checked_number("speed_change speed", speed_change[1], *SPEED_RANGE))
+                            checked_number("speed_change speed", speed_change[1], *self.speed_range))
         self.speed_change = speed_change
-        slowest = min(self.target_speed, speed_change[1] if speed_change else math.inf)
+        # the slowest travelling command (a command of 0, a hop in place, covers no distance)
+        slowest = min((s for s in (self.target_speed, speed_change[1] if speed_change else 0.0) if s > 0),
+                      default=math.inf)
         fits = self.reach(slowest)
         if distance is None:
             self.distance = min(DEFAULT_DISTANCE, fits)
@@ -122,10 +125,14 @@ class Walk(Task):
             "effort": tolerance(effort, (0.0, 0.0), margin=1.0),
         }
 
+    def _track(self, reading, time: float, dt: float) -> None:
+        """Feed the gait tracker one step."""
+        self.gait.update(time, dt, reading.pad_contact, reading.pad_positions)
+
     def measure(self, reading, state, time):
         dt = time - self._time
         self._time = time
-        self.gait.update(time, dt, reading.pad_contact, reading.pad_positions)
+        self._track(reading, time, dt)
         x = float(reading.com[0])
         if time >= STARTUP_TIME - 1e-9:
             if self._x_startup is None:

@@ -18,15 +18,16 @@ IDS = registered_ids()
 
 
 def test_ids_follow_the_naming_scheme():
-    assert "bipeds/M2D2Link-Drop-v0" in IDS and "bipeds/M2D4Link-Incline-v0" in IDS
+    assert "bipeds/M2D2Link-Drop-v0" in IDS and "bipeds/M2D4Link-SlopeDrop-v0" in IDS
+    assert "bipeds/M2D4Link-Walk-v0" in IDS and "bipeds/M2D4Link-Incline-v1" in IDS and "bipeds/M2D3Link-Stairs-v0" in IDS
     assert "bipeds/B2D7Link-Stairs-v0" in IDS and "bipeds/B2D3Link-Walk-v0" in IDS
     assert "bipeds/BF2D3Link-Balance-v0" in IDS
     spatial = ["M3D2Link", "M3D3Link", "M3D4Link", "B3D3Link", "B3D3Link10DOF", "B3D5Link", "B3D7Link", "B3D8Link",
                "B3D8Link17DOF", "B3D10Link"]
     assert all(f"bipeds/{body}-{task}-v0" in IDS for body in spatial for task in ("Drop", "Balance"))
-    assert len(IDS) == 3 * 3 + 3 * 5 + 1 + 10 * 2
+    assert len(IDS) == 3 * 6 + 3 * 5 + 1 + 10 * 2
     for env_id in IDS:
-        walking = env_id.endswith(("Walk-v0", "Stairs-v0")) or (env_id.startswith("bipeds/B") and "Incline" in env_id)
+        walking = env_id.endswith(("Walk-v0", "Stairs-v0")) or "-Incline-" in env_id
         assert gym.spec(env_id).max_episode_steps == (1440 if walking else 600)
 
 

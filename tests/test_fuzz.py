@@ -33,7 +33,7 @@ def _anything(name):
     return st.tuples(st.just(name), ANYTHING)
 SHARED = ("mu", "slope_deg", "physics_dt", "frame_skip", "reset_noise_scale", "terminate_when_fallen",
           "contact_model", "scenario")
-TASK_KEYWORDS = {"drop": ("drop_height", "vx_range", "vz_range"), "incline": ("drop_height", "vx_range"),
+TASK_KEYWORDS = {"drop": ("drop_height", "vx_range", "vz_range"), "slope_drop": ("drop_height", "vx_range"),
                  "balance": ("push_impulse", "push_time", "support"),
                  "walk": ("target_speed", "distance", "speed_change"),
                  "stairs": ("rise", "run", "steps", "direction", "target_speed")}

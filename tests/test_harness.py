@@ -32,7 +32,7 @@ def run_cli(*args):
 
 def test_cli_list_and_eval(tmp_path):
     listing = run_cli("list")
-    assert listing.returncode == 0 and "bipeds/M2D3Link-Incline-v0" in listing.stdout
+    assert listing.returncode == 0 and "bipeds/M2D3Link-SlopeDrop-v0" in listing.stdout
     out = tmp_path / "eval.json"
     result = run_cli("eval", "bipeds/M2D4Link-Balance-v0", "--policy", "reference", "--episodes", "2",
                      "--seed", "5", "--env-kwargs", "mu=0.8", "push_impulse=[0.1, 0.2]", "--json", str(out))
@@ -71,7 +71,7 @@ def test_cli_evaluates_a_shipped_agent(tmp_path):
     data = json.loads(out.read_text())
     assert data["policy"] == "ppo" and len(data["episodes"]) == 2
     assert {"seed", "is_success", "return", "length"} <= set(data["episodes"][0])
-    missing = run_cli("eval", "bipeds/M2D3Link-Incline-v0", "--policy", "ppo", "--episodes", "1")
+    missing = run_cli("eval", "bipeds/M2D3Link-SlopeDrop-v0", "--policy", "ppo", "--episodes", "1")
     assert missing.returncode == 2 and "no shipped agent" in missing.stderr
 
 

@@ -56,8 +56,8 @@ def test_balance_survives_perturbation_and_push(body, seed):
 
 
 @pytest.mark.parametrize("body", ["m2d-2link", "m2d-3link", "m2d-4link"])
-def test_drop_onto_a_gentle_incline(body):
-    assert outcome(body, "incline", scenario="still", slope_deg=5.0).is_success
+def test_drop_onto_a_gentle_slope(body):
+    assert outcome(body, "slope_drop", scenario="still", slope_deg=5.0).is_success
 
 
 def test_knee_monoped_lands_its_seeded_drops():

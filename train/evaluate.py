@@ -24,7 +24,9 @@ from bipeds.train.parallel import run_jobs
 from bipeds.urdf.parameters import GRAVITY
 
 
-GAIT_KEYS = ("step_count", "step_length", "step_frequency", "stance_fraction", "double_support_fraction")
+# the gait figures a walk's info carries (bipeds.envs.gait), or a hop's (bipeds.envs.hopping)
+GAIT_KEYS = ("step_count", "step_length", "step_frequency", "stance_fraction", "double_support_fraction",
+             "hop_count", "hop_frequency", "flight_fraction", "apex_height", "touchdown_angle", "hop_speed")
 
 
 @dataclass
@@ -134,7 +136,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
         energy=energy,
         cost_of_transport=energy / (weight * abs(distance)) if abs(distance) > 0.05 else None,
         peak_torque=peak, reward=total,
-        gait={k: float(last_walk[k]) for k in GAIT_KEYS} if last_walk else None,
+        gait={k: float(last_walk[k]) for k in GAIT_KEYS if k in last_walk} if last_walk else None,
     )
     return metrics, trajectory
 

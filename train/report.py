@@ -27,18 +27,25 @@ from bipeds.train.policies import policy_factory
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.parameters import BodyParameters
 
-# the bipeds' other task settings the report also runs (default first: balance on both feet, walking
-# uphill at 5 deg, stairs down)
-BIPED_VARIANTS = {"balance": (("random, one foot", {"support": "single"}),),
-                  "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
-                  "stairs": (("random, up", {"direction": "up"}),)}
+# the planar bodies' other task settings the report also runs (default first: balance on both feet, walking
+# or hopping uphill at 5 deg, stairs down, hopping at 0.5 m/s)
+VARIANTS = {
+    "b2d": {"balance": (("random, one foot", {"support": "single"}),),
+            "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
+            "stairs": (("random, up", {"direction": "up"}),)},
+    "m2d": {"walk": (("random, in place", {"target_speed": 0.0}),
+                     ("random, 1.0 m/s", {"target_speed": 1.0}),
+                     ("random, stop at 6 s", {"stop_time": 6.0})),
+            "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
+            "stairs": (("random, up", {"direction": "up"}),)},
+}
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
 RANDOM_EPISODES = 100  # uniform-random episodes per id (`bipeds eval --policy random` runs more)
 SWEEP_SEEDS = 20  # episodes per cell of every rate the report prints: one episode moves a cell by 5 %
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
 SWEEPS = {
     "friction mu (random drop)": ("drop", "mu", (0.1, 0.2, 0.5, 1.0), {}),
-    "slope_deg (random drop onto the incline)": ("incline", "slope_deg", (-15.0, -10.0, -5.0, 5.0, 10.0, 15.0), {}),
+    "slope_deg (random drop onto the slope)": ("slope_drop", "slope_deg", (-15.0, -10.0, -5.0, 5.0, 10.0, 15.0), {}),
     "horizontal landing speed vx m/s (0.3 m drop)": ("drop", "vx_range", (0.0, 0.5, 1.0, 1.5, 2.0),
                                                      {"vz_range": (0.0, 0.0), "drop_height": (0.3, 0.3),
                                                       "reset_noise_scale": 0.02}),
@@ -68,7 +75,7 @@ WALK_SWEEPS = {
 
 
 def is_walk(body: str, task: str) -> bool:
-    """Whether ``task`` on ``body`` is a walk (a biped's incline is one; a monoped's is a drop)."""
+    """Whether ``task`` on ``body`` is a walk (or a hop: a walk-type task)."""
     return task_class(body, task).walks
 
 
@@ -283,14 +290,14 @@ def write_html(markdown_path: Path) -> Path:
 
 
 def _table_cells(seed: int, episodes: int) -> list[tuple[str, str, tuple]]:
-    """(id, scenario label, cell) of the main table: each id's random scenario (and a biped's variants of its
-    task) over ``episodes`` seeds, each named scenario once."""
+    """(id, scenario label, cell) of the main table: each id's random scenario (and a planar body's variants
+    of its task) over ``episodes`` seeds, each named scenario once."""
     out = []
     for body, task in JOBS:
         eid = env_id(body, task)
         seeds = tuple(range(seed, seed + episodes))
         scenarios = [("random", {"scenario": "random"}, seeds)]
-        for label, variant in BIPED_VARIANTS.get(task, ()) if body.startswith("b2d") else ():
+        for label, variant in VARIANTS.get(body[:3], {}).get(task, ()):
             scenarios.append((label, {"scenario": "random", **variant}, seeds))
         scenarios += [(name, {"scenario": name}, (seed,)) for name in named_scenarios(body, task)]
         out += [(eid, label, (eid, runs, kwargs)) for label, kwargs, runs in scenarios]
@@ -343,7 +350,9 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
         f"{episodes} seeded episodes (seeds {seed}-{seed + episodes - 1}) of each id's random scenario, "
         "one of each named thesis scenario; success = balanced and still at the end "
         "(bipeds.envs.posture) for drop and balance, the commanded distance at the commanded speed without "
-        "a fall for walk, incline (bipeds) and stairs (bipeds.envs.walking).  Interval: 95 % Wilson score.", "",
+        "a fall for walk, incline and stairs (bipeds.envs.walking; the monopeds hop, bipeds.envs.hopping: a "
+        "0 m/s hop in place succeeds by staying within 0.5 m for 5 s, a stop by ending balanced).  "
+        "Interval: 95 % Wilson score.", "",
         "| id | scenario | episodes | success [95 % CI] | falls | time to balance [s] | return "
         "| distance [m] | speed error [m/s] |",
         "|---|---|---|---|---|---|---|---|---|", *rows, "",

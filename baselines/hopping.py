@@ -1,0 +1,345 @@
+"""The monopeds' hopping reference: Raibert's three-part controller (the thesis' ref [111]).
+
+Raibert's hopping machines separate running into three parts that act
+almost independently; here each acts on the *virtual leg* from the hip to
+the foot (the pad, or the ankle of a foot with heel and toe pads):
+
+* **hopping height**: the thrust in stance delivers the energy of the
+  commanded apex (the centre of mass ``HOP_HEIGHT`` above its liftoff
+  height, corrected hop by hop by the apex measured).  The 2-link body's
+  kinematic extension (Raibert's telescoping leg) holds its touchdown
+  stroke through the compression, where the pad's compliance takes the
+  landing, and extends at the liftoff speed of that apex after the deepest
+  compression.  A jointed leg is a spring-damper along itself made by its
+  knee (tau = F dL/dknee, virtual work) whose rest length rises after the
+  deepest compression by what returns that energy; it crouches from
+  standing before the first hop;
+* **forward speed**: in flight the hip swings the leg so that the foot
+  lands ``v T_s / 2 + K_v (v - v_d)`` ahead of the centre of mass (the
+  neutral point of a stance of duration ``T_s``, the last one measured,
+  plus a speed-error term, plus ``DRIFT_GAIN`` times the speed error's
+  integral), and the leg is brought to its touchdown length;
+* **body attitude**: in stance the hip torque is a PD on the body pitch
+  (upright, on a slope too) and on the whole body's spin about its centre
+  of mass, so that it leaves the ground without one; a foot is kept
+  parallel to the ground (the terrain's mean slope).
+
+Every gain follows from the body's parameters (total mass ``m``, leg length
+``L``, the inertias the joints drive): the spring holds the body with a
+static sag of ``SAG`` L, the flight servos have natural frequency
+``FLIGHT_FREQUENCY`` on the inertia they drive (1 / (M^-1)_jj), the attitude
+PD ``ATTITUDE_FREQUENCY`` on the body's inertia about the hip, and
+``K_v = SPEED_GAIN sqrt(L / g)``.  A ``stop_time`` in the task hands over to
+the monoped's landing and balance reference (5.6.2, 5.8) in the flight after
+it, which lands and balances.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bipeds.baselines.monoped import MonopedReference
+from bipeds.urdf.kinematics import PlanarKinematics
+from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
+
+HOP_HEIGHT = 0.08  # of L: the centre of mass's rise above its liftoff height at the flight's apex
+HEIGHT_CORRECTION = 0.5  # of each hop's apex error added to the next hop's commanded apex
+SAG = 0.03  # of L: the stance spring's static compression under the body's weight
+STANCE_DAMPING = 0.1  # damping ratio of the stance spring while it compresses
+TOUCHDOWN_MARGIN = 0.1  # of L: a jointed virtual leg lands this much shorter than straight
+LIFTOFF_MARGIN = 0.03  # of L: a jointed leg's thrust ends this much shorter than straight
+TOUCHDOWN_STROKE = 0.0  # m: the kinematic extension lands unextended (its travel is for the thrust)
+THRUST_RAMP = 0.03  # s over which the kinematic thrust reaches its speed
+FLIGHT_FREQUENCY = 30.0  # rad/s, the flight servos (leg angle and length critically damped; the foot's)
+FLIGHT_DAMPING = 0.8  # the foot servo's damping ratio
+ATTITUDE_FREQUENCY = 8.0  # rad/s, the stance PD on the body pitch
+ATTITUDE_DAMPING = 1.0
+SPEED_GAIN = 0.5  # K_v in sqrt(L / g)
+# the speed the placement aims at follows the command at most this fast (g): a jointed leg started at once
+# towards 1 m/s from standing tips over
+ACCELERATION = 0.05
+# the placement also answers the integral of the speed error (the distance run ahead of or behind the
+# command): a bias of the stance (the attitude torque's push on the ground) leaves plain Raibert placement
+# a steady speed error, 0.1 m/s hopping in place on m2d-3link
+DRIFT_GAIN = 0.1  # m of foot placement per m of drift
+MAX_DRIFT = 0.5  # m of drift answered at most
+DRIFT_BAND = 0.2  # m/s: the speed error is integrated only while within this of the command
+MAX_LEG_ANGLE = 0.6  # rad from vertical the flight servo swings the virtual leg to, at most
+CROUCH_TOLERANCE = 0.02  # m and m/s: the crouch before the first hop ends this near its depth, this still
+MIN_FLIGHT = 0.03  # s: a contact gap shorter than this is a bounce, not a flight
+
+
+@dataclass
+class HopState:
+    """One environment's place in the hop."""
+
+    phase: str = "start"  # "start" (crouching from standing), "compression", "thrust", "flight", "landing"
+    time: float = 0.0
+    phase_time: float = 0.0
+    stance_start: float = 0.0  # s, when the present (or last) stance began
+    stance_duration: float | None = None  # s, the last stance's
+    rest_length: float = 0.0  # m, a jointed leg's spring rest length (raised for the thrust)
+    apex: float = 0.0  # m, the commanded apex (HOP_HEIGHT L, corrected by the apexes measured)
+    liftoff_height: float = 0.0  # m, the centre of mass's height at the last liftoff
+    highest: float = -math.inf  # m, the centre of mass's highest point in this flight
+    goal_speed: float = 0.0  # m/s, the command reached at ACCELERATION from the last one
+    drift: float = 0.0  # m, the integral of the speed error (centre-of-mass speed minus goal)
+
+
+class HoppingReference:
+    """``predict(obs) -> (action, state)``: Raibert's hopping controller (module docstring).
+
+    ``command`` is the task's commanded speed (a function of time), ``ground_slope`` the terrain's
+    slope (rad) under a point (its mean over a flight of stairs), ``stop_time`` when to land and
+    balance (None: never).
+    """
+
+    def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
+                 command, ground_slope: float = 0.0, stop_time: float | None = None):
+        self.params, self.dt = params, dt
+        self.command = command
+        self.slope = ground_slope
+        self.stop_time = stop_time
+        self.joint_names = tuple(n[2:] for n in observation_names if n.startswith("q_"))
+        self.n = len(self.joint_names)
+        self.kin = PlanarKinematics(params, self.joint_names)
+        self.torque_joint_names = tuple(torque_joint_names)
+        self.limits = np.asarray(torque_limits, dtype=float)
+        self.n_actions = len(self.torque_joint_names) + sum(s.kind == "prismatic" for s in params.segments)
+        self.lander = MonopedReference(params, observation_names, torque_joint_names, torque_limits, dt)
+        self.mass, self.leg = self.kin.total_mass, params.leg_length
+        self.stiffness = self.mass * GRAVITY / (SAG * self.leg)
+        self.omega = math.sqrt(self.stiffness / self.mass)
+        self.speed_gain = SPEED_GAIN * math.sqrt(self.leg / GRAVITY)
+        roles = {s.role: s for s in params.segments}
+        self.extension = roles.get("extension")
+        self.foot = roles.get("foot")
+        if self.foot is not None:
+            self.tip = (roles["shank"].name, roles["shank"].length)  # the ankle
+        else:
+            pad = params.pads[0]
+            self.tip = (pad.parent, params.pad_center(pad)[0] + pad.radius)
+        self._columns = {j: k for k, j in enumerate(self.joint_names)}
+        self._rows = {j: k for k, j in enumerate(self.torque_joint_names)}
+        standing = self.kin.joint_vector(0.0, 0.0, {})
+        straight = self._leg_length(standing)
+        self.touchdown_length = straight - (0.0 if self.extension else TOUCHDOWN_MARGIN * self.leg)
+        self.liftoff_length = straight - LIFTOFF_MARGIN * self.leg  # where a jointed leg's thrust ends
+        if self.foot is not None:  # the foot's servo drives the inertia its ankle sees, the rest of the body free
+            ankle = self._columns["ankle"]
+            self._foot_servo = self._pd(1.0 / np.linalg.inv(self.kin.mass_matrix(standing))[ankle, ankle],
+                                        FLIGHT_FREQUENCY, FLIGHT_DAMPING)
+        torso = params.segments[0]
+        self._attitude = self._pd(torso.inertia + torso.mass * torso.com**2, ATTITUDE_FREQUENCY, ATTITUDE_DAMPING)
+        self._hops: list[HopState] = []
+
+    @staticmethod
+    def _pd(inertia: float, frequency: float, damping: float) -> tuple[float, float]:
+        return inertia * frequency**2, 2.0 * damping * frequency * inertia
+
+    @classmethod
+    def for_env(cls, env) -> "HoppingReference":
+        base = env.unwrapped
+        terrain = base.terrain
+        slope = terrain.stairs.mean_slope if terrain.stairs is not None else terrain.slope
+        return cls(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt,
+                   base.task.command, slope, base.task.stop_time)
+
+    def reset(self) -> None:
+        """Every environment's hop starts again from standing."""
+        self._hops = []
+        self.lander.reset()
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        """One action per observation row; each row (a vector env's environment) hops on its own state,
+        started again where ``episode_start`` says so."""
+        obs = np.asarray(observation, dtype=float)
+        batch = obs.reshape(-1, obs.shape[-1])
+        if len(self._hops) != len(batch):
+            self._hops = [self._new_hop() for _ in batch]
+        if episode_start is not None:
+            for k in np.flatnonzero(np.asarray(episode_start, dtype=bool).reshape(-1)):
+                self._hops[k] = self._new_hop()
+        actions = np.empty((len(batch), self.n_actions), np.float32)
+        for k, row in enumerate(batch):
+            actions[k] = self._act(row, self._hops[k])
+        return (actions if obs.ndim == 2 else actions[0]), state
+
+    def _new_hop(self) -> HopState:
+        return HopState(apex=HOP_HEIGHT * self.leg)
+
+    # -- geometry -------------------------------------------------------------------
+    def _tip(self, frames) -> tuple[float, float, float, float]:
+        return self.kin.point(frames, *self.tip)
+
+    def _leg_length(self, q: np.ndarray) -> float:
+        x, z, _, _ = self._tip(self.kin.frames(q))
+        return math.hypot(x - q[0], z - q[1])
+
+    def _virtual_leg(self, q, qd) -> tuple[float, float, float, float]:
+        """Length (m), its rate, angle from vertical (rad, foot ahead positive) and its rate."""
+        x, z, vx, vz = self._tip(self.kin.frames(q, qd))
+        dx, dz, dvx, dvz = x - q[0], z - q[1], vx - qd[0], vz - qd[1]
+        length = math.hypot(dx, dz)
+        return length, (dx * dvx + dz * dvz) / length, math.atan2(dx, -dz), (-dz * dvx + dx * dvz) / length**2
+
+    def _pinned_rate(self, q, qd) -> float:
+        """The virtual leg's rate of change with its foot at rest (the hip's velocity along it)."""
+        x, z, _, _ = self._tip(self.kin.frames(q))
+        dx, dz = x - q[0], z - q[1]
+        return -(dx * qd[0] + dz * qd[1]) / math.hypot(dx, dz)
+
+    def _spin(self, q, qd) -> float:
+        """The body's pitch rate that the angular momentum about the centre of mass amounts to: it is the
+        body's rate at which the whole body leaves the ground without spin, the rest of it moving as it
+        does now, so the attitude PD damps it instead of the body's own rate."""
+        row = self.kin.angular_momentum_row(q)
+        return float(row @ qd) / row[self._columns["root_pitch"]]
+
+    # -- the controller ----------------------------------------------------------------
+    def _act(self, obs: np.ndarray, hop: HopState) -> np.ndarray:
+        q, qd, contact = obs[: self.n], obs[self.n: 2 * self.n], obs[2 * self.n:] > 0.5
+        hop.time += self.dt
+        hop.phase_time += self.dt
+        if hop.phase != "landing":
+            cg, cg_velocity = self.kin.center_of_mass(q, qd)
+            step = ACCELERATION * GRAVITY * self.dt
+            hop.goal_speed += max(-step, min(step, self.command(hop.time) - hop.goal_speed))
+            error = float(cg_velocity[0]) - hop.goal_speed
+            if hop.phase != "start" and abs(error) <= DRIFT_BAND:  # no wind-up while starting or changing speed
+                hop.drift += error * self.dt
+            length, _, angle, angle_rate = self._virtual_leg(q, qd)
+            self._advance(hop, bool(contact.any()), length, self._pinned_rate(q, qd), float(cg[1]))
+        if hop.phase == "landing":
+            return self.lander.predict(obs)[0]
+        torques = np.zeros(len(self.torque_joint_names))
+        if hop.phase == "flight":
+            self._flight_leg(q, qd, self._placement(q, cg, cg_velocity, hop), torques)
+            stroke = TOUCHDOWN_STROKE
+        else:
+            kp, kd = self._attitude
+            pitch = self._columns["root_pitch"]
+            torques[self._rows["hip"]] = kp * q[pitch] + kd * self._spin(q, qd)
+            stroke = self._stance_leg(q, qd, hop, length, angle, torques)
+        if self.foot is not None:  # the foot kept parallel to the ground, in flight and in stance
+            kp, kd = self._foot_servo
+            frames = self.kin.frames(q, qd)
+            _, _, foot_angle, _, _, foot_rate = frames[self.foot.name]
+            torques[self._rows["ankle"]] = kp * (self.slope - foot_angle) - kd * foot_rate
+        action = np.zeros(self.n_actions)
+        action[: len(torques)] = np.clip(torques / self.limits, -1.0, 1.0)
+        if self.extension is not None:
+            low, high = EXTENSION_RANGE
+            action[-1] = stroke / high if stroke >= 0 else -stroke / low
+        return action
+
+    def _advance(self, hop: HopState, on_ground: bool, length: float, pinned_rate: float, height: float) -> None:
+        """The phase transitions of the hop (``pinned_rate``: the virtual leg's rate of change were its foot
+        at rest, as it is from touchdown on; ``height``: the centre of mass's)."""
+        def enter(phase):
+            hop.phase, hop.phase_time = phase, 0.0
+
+        stopping = self.stop_time is not None and hop.time >= self.stop_time
+        if hop.phase == "start" and (self.extension is not None or (
+                length <= self._bottom_length() + CROUCH_TOLERANCE and pinned_rate >= -CROUCH_TOLERANCE)):
+            hop.rest_length = self._thrust_length(length, hop.apex)
+            hop.stance_start = hop.time
+            enter("thrust")
+        elif hop.phase in ("compression", "thrust") and not on_ground:
+            if hop.phase == "thrust" or hop.phase_time >= MIN_FLIGHT:
+                hop.stance_duration = hop.time - hop.stance_start
+                hop.liftoff_height, hop.highest = height, height
+                enter("flight")
+        elif hop.phase == "flight" and stopping:
+            enter("landing")
+            self.lander.reset()
+        elif hop.phase == "flight" and on_ground:
+            rise = hop.highest - hop.liftoff_height  # the flight's apex corrects the next one's
+            hop.apex = max(hop.apex + HEIGHT_CORRECTION * (HOP_HEIGHT * self.leg - rise), 0.0)
+            hop.stance_start = hop.time
+            hop.rest_length = self.touchdown_length
+            enter("compression")
+        elif hop.phase == "flight":
+            hop.highest = max(hop.highest, height)
+        elif hop.phase == "compression" and pinned_rate >= 0.0:
+            hop.rest_length = self._thrust_length(length, hop.apex)
+            enter("thrust")
+
+    def _bottom_length(self) -> float:
+        """Where the spring's compression ends when the body lands from the commanded apex (no losses)."""
+        sag = GRAVITY / self.omega**2
+        return self.touchdown_length - sag - math.sqrt(2 * GRAVITY * HOP_HEIGHT * self.leg / self.omega**2 + sag**2)
+
+    def _thrust_length(self, bottom: float, apex: float) -> float:
+        """The spring's rest length for the thrust from ``bottom``: it returns what lifts the body to the
+        touchdown length with the speed of an ``apex`` m rise (vertical leg, no losses)."""
+        stroke = max(self.liftoff_length - bottom, 1e-3)
+        work = self.mass * GRAVITY * (stroke + apex)
+        return 0.5 * (bottom + self.liftoff_length) + work / (self.stiffness * stroke)
+
+    def _stance_leg(self, q, qd, hop: HopState, length: float, angle: float, torques) -> float:
+        """The stance leg: a jointed one's knee torque (into ``torques``), or the kinematic extension's
+        stroke (m, returned)."""
+        if self.extension is not None:
+            stroke = q[self._columns[self.extension.joint]]
+            if hop.phase == "thrust":
+                speed = math.sqrt(2.0 * GRAVITY * hop.apex) / max(math.cos(angle), 0.5)
+                stroke += speed * min(1.0, (hop.phase_time + self.dt) / THRUST_RAMP) * self.dt
+                return min(stroke, EXTENSION_RANGE[1])
+            return stroke
+        knee = self._columns["knee"]
+        rate = self._pinned_rate(q, qd)
+        if hop.phase == "start":  # crouch from standing: the body's weight, and a critically damped spring
+            force = self.mass * GRAVITY + self.stiffness * (self._bottom_length() - length) - (
+                2.0 * self.omega * self.mass * rate)
+        else:
+            damping = 2.0 * STANCE_DAMPING * self.omega * self.mass if hop.phase == "compression" else 0.0
+            force = self.stiffness * (hop.rest_length - length) - damping * rate
+        if hop.phase == "thrust" and length >= self.liftoff_length:
+            force = 0.0  # the thrust ends short of the straight knee
+        probe = q.copy()
+        probe[knee] += 1e-5
+        torques[self._rows["knee"]] = max(force, 0.0) * (self._leg_length(probe) - length) / 1e-5
+        return 0.0
+
+    def _flight_leg(self, q, qd, angle_goal: float, torques) -> None:
+        """In flight the virtual leg is servoed to ``angle_goal`` and (a jointed one) to its touchdown
+        length: critically damped goals for the leg's angle and length at ``FLIGHT_FREQUENCY``, turned
+        into hip (and knee) accelerations through the leg's Jacobian and into torques through the free
+        body's mass matrix, so that the swing does not throw the other joint (or the body) about."""
+        length, length_rate, angle, angle_rate = self._virtual_leg(q, qd)
+        omega = FLIGHT_FREQUENCY
+        wanted = [omega**2 * (angle_goal - angle) - 2.0 * omega * angle_rate]
+        joints = ["hip"]
+        if self.extension is None:
+            wanted.append(omega**2 * (self.touchdown_length - length) - 2.0 * omega * length_rate)
+            joints.append("knee")
+        columns = [self._columns[j] for j in joints]
+        jacobian = np.empty((len(joints), len(joints)))
+        for k, column in enumerate(columns):
+            probe = qd * 0.0
+            probe[column] = 1.0
+            _, rate_l, _, rate_a = self._virtual_leg(q, probe)
+            jacobian[:, k] = (rate_a, rate_l)[: len(joints)]
+        accelerations = np.linalg.solve(jacobian, wanted)
+        inverse = np.linalg.inv(self.kin.mass_matrix(q))
+        rows = [self._columns[j] for j in self.torque_joint_names]
+        # torques on every actuated joint that give these joints the accelerations and the others none
+        goal = np.zeros(len(rows))
+        for joint, acceleration in zip(joints, accelerations):
+            goal[self.torque_joint_names.index(joint)] = acceleration
+        solved = np.linalg.solve(inverse[np.ix_(rows, rows)], goal)
+        for joint in joints:
+            torques[self._rows[joint]] = solved[self._rows[joint]]
+
+    def _placement(self, q, cg, cg_velocity, hop: HopState) -> float:
+        """The virtual leg's touchdown angle: the foot ``v T_s / 2 + K_v (v - v_d)`` ahead of the CG."""
+        speed = float(cg_velocity[0])
+        stance = hop.stance_duration if hop.stance_duration else math.pi / self.omega
+        ahead = (speed * stance / 2.0 + self.speed_gain * (speed - hop.goal_speed)
+                 + DRIFT_GAIN * max(-MAX_DRIFT, min(MAX_DRIFT, hop.drift)))
+        reach = (ahead + float(cg[0]) - float(q[0])) / self.touchdown_length
+        return math.asin(max(-math.sin(MAX_LEG_ANGLE), min(math.sin(MAX_LEG_ANGLE), reach)))

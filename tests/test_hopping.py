@@ -1,0 +1,119 @@
+"""The monopeds' hopping tasks and their Raibert reference (bipeds.envs.hopping, bipeds.baselines.hopping)."""
+
+import warnings
+
+import gymnasium as gym
+import pytest
+
+import bipeds.envs
+from bipeds.baselines import HoppingReference, reference_policy
+from bipeds.envs.hopping import IN_PLACE_RADIUS
+
+MONOPEDS = ["m2d-2link", "m2d-3link", "m2d-4link"]
+
+
+def hop(body, task="walk", seed=0, seconds=None, **kwargs):
+    """The reference's episode: (last info, infos)."""
+    env = bipeds.envs.make(body, task, **({"max_episode_steps": int(seconds * 120)} if seconds else {}), **kwargs)
+    policy = reference_policy(env)
+    obs, info = env.reset(seed=seed)
+    infos = [info]
+    while True:
+        action, _ = policy.predict(obs)
+        obs, _, terminated, truncated, info = env.step(action)
+        infos.append(info)
+        if terminated or truncated:
+            env.close()
+            return info, infos
+
+
+@pytest.mark.parametrize("body", [
+    "m2d-2link", "m2d-3link",
+    pytest.param("m2d-4link", marks=pytest.mark.xfail(strict=True, reason=(
+        "a documented limit: the 4-link monoped's hop at 0.5 m/s falls within 3-5 s on 2 of seeds 0-3 (seed 0 "
+        "included): its heel-and-toe foot lands behind the placement point and the body tips forward"))),
+])
+def test_each_monoped_hops_10_m_at_half_a_metre_per_second_from_standing(body):
+    info, infos = hop(body, target_speed=0.5, seconds=24.0)
+    assert "termination_reason" not in info
+    assert info["distance"] >= 10.0 and info["is_success"]
+    assert info["hop_count"] >= 20 and 0.0 < info["stance_fraction"] < 1.0
+    assert abs(info["speed"] - 0.5) <= 0.1
+
+
+def test_the_2link_monoped_hops_in_place_for_20_s():
+    info, infos = hop("m2d-2link", target_speed=0.0, seconds=20.0)
+    assert "termination_reason" not in info and info["time"] == pytest.approx(20.0)
+    x0 = infos[0]["com"][0]
+    assert max(abs(i["com"][0] - x0) for i in infos) <= IN_PLACE_RADIUS
+    assert info["is_success"] and info["hop_count"] >= 30
+    assert not infos[int(4.5 * 120)]["is_success"] and infos[int(5.5 * 120)]["is_success"]  # IN_PLACE_TIME, 5 s
+    apexes = [i["com"][1] for i in infos[len(infos) // 2:]]
+    assert max(apexes) - min(apexes) > 0.05  # it hops, it does not stand
+
+
+def test_a_stop_lands_and_balances():
+    info, infos = hop("m2d-2link", target_speed=0.5, stop_time=6.0)
+    assert "termination_reason" not in info and info["is_success"] and info["balanced"]
+    assert infos[int(5.0 * 120)]["hop_count"] >= 8  # it hopped before it stopped
+
+
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_the_2link_monoped_hops_a_flight_of_stairs(direction):
+    info, _ = hop("m2d-2link", "stairs", direction=direction, steps=5)
+    assert "termination_reason" not in info and info["is_success"]
+
+
+@pytest.mark.parametrize("slope_deg", [5.0, -5.0])
+def test_the_monopeds_hop_up_and_down_a_slope(slope_deg):
+    info, _ = hop("m2d-2link", "incline", slope_deg=slope_deg)
+    assert "termination_reason" not in info and info["is_success"]
+
+
+def test_hop_metrics_are_in_info():
+    info, _ = hop("m2d-2link", target_speed=0.5)
+    assert 1.5 < info["hop_frequency"] < 4.0
+    assert info["stance_fraction"] + info["flight_fraction"] == pytest.approx(1.0)
+    assert info["apex_height"] > 1.5  # the centre of mass above the ground at the top of a flight
+    assert 0.0 < info["touchdown_angle"] < 0.5 and info["hop_speed"] == pytest.approx(0.5, abs=0.15)
+
+
+def test_the_reference_dispatch_hops_on_walk_type_tasks_only():
+    env = bipeds.envs.make("m2d-3link", "walk")
+    assert isinstance(reference_policy(env), HoppingReference)
+    env.close()
+    env = bipeds.envs.make("m2d-3link", "slope_drop")
+    assert not isinstance(reference_policy(env), HoppingReference)
+    env.close()
+
+
+def test_the_old_incline_id_still_drops_onto_the_slope_with_a_warning():
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env = gym.make("bipeds/M2D2Link-Incline-v0")
+    assert any("SlopeDrop-v0" in str(w.message) for w in caught)
+    assert env.unwrapped.task.name == "slope_drop" and env.unwrapped.terrain.slope_deg == 5.0
+    env.close()
+    env = gym.make("bipeds/M2D2Link-Incline-v1")
+    assert env.unwrapped.task.walks and env.unwrapped.terrain.slope_deg == 5.0
+    env.close()
+
+
+def test_hop_keywords_are_checked():
+    with pytest.raises(ValueError, match=r"stop_time.*12"):
+        bipeds.envs.make("m2d-2link", "walk", stop_time=30.0)
+    with pytest.raises(ValueError, match="target_speed"):
+        bipeds.envs.make("m2d-2link", "walk", target_speed=-0.5)
+    with pytest.raises(ValueError, match="target_speed"):
+        bipeds.envs.make("b2d-5link", "walk", target_speed=0.0)  # a biped walks: 0 is not its speed
+
+
+def test_the_harness_evaluates_and_films_a_hop(tmp_path):
+    from bipeds.train.evaluate import evaluate
+    from bipeds.train.plots import episode_media
+
+    result = evaluate("bipeds/M2D2Link-Walk-v0", reference_policy, (0,), progress=False)
+    assert result["success_rate"] == 1.0
+    metrics, files = episode_media("bipeds/M2D2Link-Walk-v0", reference_policy, 0, tmp_path, "hop", "a hop",
+                                   {"scenario": "still"}, 12)
+    assert metrics.is_success and metrics.gait["hop_count"] >= 20 and all(f.exists() for f in files)
