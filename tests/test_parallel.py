@@ -79,4 +79,4 @@ def test_the_comparison_in_two_workers_matches_one_and_names_the_ids_without_an_
              .read_text() for workers in (1, 2)]
     assert pages[0] == pages[1]
     assert "| `bipeds/M2D4Link-Balance-v0` | PPO |" in pages[0]
-    assert "No agent is shipped yet for 44 of the 45 ids: `M2D2Link-Drop-v0`" in pages[0]
+    assert "No agent is shipped yet for 53 of the 54 ids: `M2D2Link-Drop-v0`" in pages[0]
