@@ -47,7 +47,7 @@ from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
 
 HOP_HEIGHT = 0.08  # of L: the centre of mass's rise above its liftoff height at the flight's apex
 HEIGHT_CORRECTION = 0.5  # of each hop's apex error added to the next hop's commanded apex
-SAG = 0.03  # of L: the stance spring's static compression under the body's weight
+SAG = 0.015  # of L: the stance spring's static compression under the body's weight
 STANCE_DAMPING = 0.1  # damping ratio of the stance spring while it compresses
 TOUCHDOWN_MARGIN = 0.1  # of L: a jointed virtual leg lands this much shorter than straight
 LIFTOFF_MARGIN = 0.03  # of L: a jointed leg's thrust ends this much shorter than straight
@@ -55,7 +55,7 @@ TOUCHDOWN_STROKE = 0.0  # m: the kinematic extension lands unextended (its trave
 THRUST_RAMP = 0.03  # s over which the kinematic thrust reaches its speed
 FLIGHT_FREQUENCY = 30.0  # rad/s, the flight servos (leg angle and length critically damped; the foot's)
 FLIGHT_DAMPING = 0.8  # the foot servo's damping ratio
-ATTITUDE_FREQUENCY = 8.0  # rad/s, the stance PD on the body pitch
+ATTITUDE_FREQUENCY = 12.0  # rad/s, the stance PD on the body pitch
 ATTITUDE_DAMPING = 1.0
 SPEED_GAIN = 0.5  # K_v in sqrt(L / g)
 # the speed the placement aims at follows the command at most this fast (g): a jointed leg started at once
@@ -93,8 +93,8 @@ class HoppingReference:
     """``predict(obs) -> (action, state)``: Raibert's hopping controller (module docstring).
 
     ``command`` is the task's commanded speed (a function of time), ``ground_slope`` the terrain's
-    slope (rad) under a point (its mean over a flight of stairs), ``stop_time`` when to land and
-    balance (None: never).
+    slope (rad; a flight of stairs' mean slope) that a foot lands parallel to, ``stop_time`` when to
+    land and balance (None: never).
     """
 
     def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,

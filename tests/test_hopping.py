@@ -27,12 +27,7 @@ def hop(body, task="walk", seed=0, seconds=None, **kwargs):
             return info, infos
 
 
-@pytest.mark.parametrize("body", [
-    "m2d-2link", "m2d-3link",
-    pytest.param("m2d-4link", marks=pytest.mark.xfail(strict=True, reason=(
-        "a documented limit: the 4-link monoped's hop at 0.5 m/s falls within 3-5 s on 2 of seeds 0-3 (seed 0 "
-        "included): its heel-and-toe foot lands behind the placement point and the body tips forward"))),
-])
+@pytest.mark.parametrize("body", MONOPEDS)
 def test_each_monoped_hops_10_m_at_half_a_metre_per_second_from_standing(body):
     info, infos = hop(body, target_speed=0.5, seconds=24.0)
     assert "termination_reason" not in info
@@ -117,3 +112,12 @@ def test_the_harness_evaluates_and_films_a_hop(tmp_path):
     metrics, files = episode_media("bipeds/M2D2Link-Walk-v0", reference_policy, 0, tmp_path, "hop", "a hop",
                                    {"scenario": "still"}, 12)
     assert metrics.is_success and metrics.gait["hop_count"] >= 20 and all(f.exists() for f in files)
+
+
+def test_the_hopping_gains_follow_the_body():
+    light = reference_policy(bipeds.envs.make("m2d-3link", "walk"))
+    heavy = reference_policy(bipeds.envs.make("m2d-3link", "walk", link_masses={"torso": 4.0},
+                                              link_lengths={"thigh": 0.6, "shank": 0.6}))
+    assert heavy.stiffness / light.stiffness == pytest.approx((5.0 / 3.0) / 1.2)  # m g / (SAG L)
+    assert heavy.touchdown_length == pytest.approx(1.2 * light.touchdown_length)
+    assert heavy.speed_gain == pytest.approx(light.speed_gain * 1.2 ** 0.5)

@@ -35,3 +35,8 @@ bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 # the walkers learn their gait between 300k and 1M steps
 bipeds/B2D5Link-Walk-v0: {total_timesteps: 1200000}
 bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}
+# the monopeds' hops (bipeds.envs.hopping) are hard exploration problems: a hop needs a timed thrust and a
+# foot placed ahead in flight before forward speed pays; the walkers' 1.2M steps
+bipeds/M2D2Link-Walk-v0: {total_timesteps: 1200000}
+bipeds/M2D3Link-Walk-v0: {total_timesteps: 1200000}
+bipeds/M2D4Link-Walk-v0: {total_timesteps: 1200000}
