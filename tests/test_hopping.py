@@ -112,6 +112,7 @@ def test_the_harness_evaluates_and_films_a_hop(tmp_path):
     metrics, files = episode_media("bipeds/M2D2Link-Walk-v0", reference_policy, 0, tmp_path, "hop", "a hop",
                                    {"scenario": "still"}, 12)
     assert metrics.is_success and metrics.gait["hop_count"] >= 20 and all(f.exists() for f in files)
+    assert (tmp_path / "hop-hop.png").exists()  # height, speed and ground force over time
 
 
 def test_the_hopping_gains_follow_the_body():

@@ -12,6 +12,8 @@ import imageio.v2 as imageio  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from bipeds.urdf.parameters import GRAVITY  # noqa: E402
+
 
 def response_plot(trajectory, link_names, joint_names, pad_names, title: str, path: Path) -> Path:
     """Angles, angular velocities, joint torques and ground reaction forces over time."""
@@ -30,6 +32,25 @@ def response_plot(trajectory, link_names, joint_names, pad_names, title: str, pa
     axes[3].set_xlabel("time [s]")
     axes[3].legend(loc="upper right", fontsize=8)
     axes[3].grid(alpha=0.3)
+    fig.suptitle(title)
+    return _save(fig, path)
+
+
+def hop_plot(trajectory, ground_height, weight: float, title: str, path: Path) -> Path:
+    """A hop's figures over time: the centre of mass's height above the ground under it, its forward
+    speed, and the total vertical ground reaction in body weights."""
+    t = np.asarray(trajectory.time)
+    com = np.asarray(trajectory.com)
+    height = com[:, 1] - np.array([ground_height(float(x)) for x in com[:, 0]])
+    speed = np.gradient(com[:, 0], t) if len(t) > 1 else np.zeros(len(t))
+    load = np.asarray(trajectory.pad_forces)[:, :, 1].sum(axis=1) / weight
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    for ax, data, label in zip(axes, (height, speed, load), ("centre of mass above ground [m]",
+                                                             "forward speed [m/s]", "vertical ground force [BW]")):
+        ax.plot(t, data, lw=0.9)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("time [s]")
     fig.suptitle(title)
     return _save(fig, path)
 
@@ -140,6 +161,9 @@ def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str
         else:
             response = response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
                                      title, out / f"{prefix}-response.png")
+            if base.task.walks and not base.params.legs:  # a monoped's hop
+                hop_plot(trajectory, base.terrain.height, base.params.total_mass * GRAVITY, title,
+                         out / f"{prefix}-hop.png")
         paths = (
             response,
             image_strip(trajectory.frames, trajectory.time[::frame_every], out / f"{prefix}-strip.png"),

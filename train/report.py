@@ -162,10 +162,10 @@ def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
     metrics, (plot, strip, animation) = episode_media(
         eid, reference_policy, seed, out, stem, f"{eid} ({scenario}, seed {seed}): reference policy",
         {"scenario": scenario}, FRAME_EVERY)
-    trace = out / f"{stem}-trace.png"
+    trace, hop = out / f"{stem}-trace.png", out / f"{stem}-hop.png"
     return {"plot": plot.name, "strip": strip.name, "gif": animation.name, "scenario": scenario,
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance,
-            "trace": trace.name if trace.exists() else None}
+            "trace": trace.name if trace.exists() else None, "hop": hop.name if hop.exists() else None}
 
 
 def _media_job(job: tuple) -> dict:
@@ -379,6 +379,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
             lines += [f"### `{eid}` — {m['scenario']} scenario ({outcome}{ttb})", "",
                       f"![{eid} image sequence]({m['strip']})", "", f"![{eid} response]({m['plot']})", "",
                       *([f"![{eid} ground trace]({m['trace']})", ""] if m.get("trace") else []),
+                      *([f"![{eid} hop height, speed and ground force]({m['hop']})", ""] if m.get("hop") else []),
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
     if media:
         lines += [] if quick else gait_section(out, seed)
