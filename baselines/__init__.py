@@ -9,9 +9,10 @@ from bipeds.urdf.bodies import record
 
 def reference_policy(env):
     """The reference policy for a (possibly wrapped) bipeds environment:
-    the monopeds' landing + LQR and Raibert hopping for their walk, incline and stairs, a biped's virtual-leg (both feet) or
-    one-foot LQR for drop and balance, the walking state machine for
-    walk, incline and stairs, and a spatial body's sagittal and frontal
+    the monopeds' landing + LQR and Raibert hopping for their walk,
+    incline and stairs, a biped's virtual-leg (both feet) or one-foot LQR
+    for drop and balance, the walking state machine for walk, incline
+    and stairs, and a spatial body's sagittal and frontal
     LQRs with its 5.6.2 landing in both planes."""
     base = env.unwrapped
     if base.body.floating and record(base.params.key).sagittal_twin:
@@ -22,7 +23,7 @@ def reference_policy(env):
         from bipeds.baselines.spatial_balance import SpatialReference
 
         design, make = "the sagittal and frontal LQRs on the pinned spatial model (5.11, 6.4)", SpatialReference.for_env
-    elif not base.params.legs and base.task.walks:
+    elif base.task.reference == "hopping":
         design, make = "Raibert's three-part hopping controller (ref [111])", HoppingReference.for_env
     elif not base.params.legs:
         design, make = "the monoped's landing and pinned-foot LQR (5.6.2, 6.1)", MonopedReference.for_env

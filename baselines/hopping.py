@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipeds.baselines.lqr import balance_gains
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
@@ -87,6 +88,7 @@ class HopState:
     highest: float = -math.inf  # m, the centre of mass's highest point in this flight
     goal_speed: float = 0.0  # m/s, the command reached at ACCELERATION from the last one
     drift: float = 0.0  # m, the integral of the speed error (centre-of-mass speed minus goal)
+    lander: MonopedReference | None = None  # the landing and balance reference, from a stop on
 
 
 class HoppingReference:
@@ -109,7 +111,9 @@ class HoppingReference:
         self.torque_joint_names = tuple(torque_joint_names)
         self.limits = np.asarray(torque_limits, dtype=float)
         self.n_actions = len(self.torque_joint_names) + sum(s.kind == "prismatic" for s in params.segments)
-        self.lander = MonopedReference(params, observation_names, torque_joint_names, torque_limits, dt)
+        self._observation_names = tuple(observation_names)
+        if stop_time is not None:  # the landing a stop hands over to must have its design
+            balance_gains(params, dt, None)  # the call MonopedReference makes, so the cache serves it
         self.mass, self.leg = self.kin.total_mass, params.leg_length
         self.stiffness = self.mass * GRAVITY / (SAG * self.leg)
         self.omega = math.sqrt(self.stiffness / self.mass)
@@ -151,7 +155,6 @@ class HoppingReference:
     def reset(self) -> None:
         """Every environment's hop starts again from standing."""
         self._hops = []
-        self.lander.reset()
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         """One action per observation row; each row (a vector env's environment) hops on its own state,
@@ -179,18 +182,14 @@ class HoppingReference:
         x, z, _, _ = self._tip(self.kin.frames(q))
         return math.hypot(x - q[0], z - q[1])
 
-    def _virtual_leg(self, q, qd) -> tuple[float, float, float, float]:
-        """Length (m), its rate, angle from vertical (rad, foot ahead positive) and its rate."""
-        x, z, vx, vz = self._tip(self.kin.frames(q, qd))
+    def _virtual_leg(self, frames, q, qd) -> tuple[float, float, float, float, float]:
+        """Length (m), its rate, angle from vertical (rad, foot ahead positive), its rate, and the length's
+        rate were the foot at rest (the hip's velocity along the leg), from the ``frames`` of (q, qd)."""
+        x, z, vx, vz = self._tip(frames)
         dx, dz, dvx, dvz = x - q[0], z - q[1], vx - qd[0], vz - qd[1]
         length = math.hypot(dx, dz)
-        return length, (dx * dvx + dz * dvz) / length, math.atan2(dx, -dz), (-dz * dvx + dx * dvz) / length**2
-
-    def _pinned_rate(self, q, qd) -> float:
-        """The virtual leg's rate of change with its foot at rest (the hip's velocity along it)."""
-        x, z, _, _ = self._tip(self.kin.frames(q))
-        dx, dz = x - q[0], z - q[1]
-        return -(dx * qd[0] + dz * qd[1]) / math.hypot(dx, dz)
+        return (length, (dx * dvx + dz * dvz) / length, math.atan2(dx, -dz), (-dz * dvx + dx * dvz) / length**2,
+                -(dx * qd[0] + dz * qd[1]) / length)
 
     def _spin(self, q, qd) -> float:
         """The body's pitch rate that the angular momentum about the centre of mass amounts to: it is the
@@ -211,22 +210,22 @@ class HoppingReference:
             error = float(cg_velocity[0]) - hop.goal_speed
             if hop.phase != "start" and abs(error) <= DRIFT_BAND:  # no wind-up while starting or changing speed
                 hop.drift += error * self.dt
-            length, _, angle, angle_rate = self._virtual_leg(q, qd)
-            self._advance(hop, bool(contact.any()), length, self._pinned_rate(q, qd), float(cg[1]))
+            frames = self.kin.frames(q, qd)
+            leg = self._virtual_leg(frames, q, qd)
+            self._advance(hop, bool(contact.any()), leg[0], leg[4], float(cg[1]))
         if hop.phase == "landing":
-            return self.lander.predict(obs)[0]
+            return hop.lander.predict(obs)[0]
         torques = np.zeros(len(self.torque_joint_names))
         if hop.phase == "flight":
-            self._flight_leg(q, qd, self._placement(q, cg, cg_velocity, hop), torques)
+            self._flight_leg(q, leg, self._placement(q, cg, cg_velocity, hop), torques)
             stroke = TOUCHDOWN_STROKE
         else:
             kp, kd = self._attitude
             pitch = self._columns["root_pitch"]
             torques[self._rows["hip"]] = kp * q[pitch] + kd * self._spin(q, qd)
-            stroke = self._stance_leg(q, qd, hop, length, angle, torques)
+            stroke = self._stance_leg(q, hop, leg, torques)
         if self.foot is not None:  # the foot kept parallel to the ground, in flight and in stance
             kp, kd = self._foot_servo
-            frames = self.kin.frames(q, qd)
             _, _, foot_angle, _, _, foot_rate = frames[self.foot.name]
             torques[self._rows["ankle"]] = kp * (self.slope - foot_angle) - kd * foot_rate
         action = np.zeros(self.n_actions)
@@ -255,7 +254,8 @@ class HoppingReference:
                 enter("flight")
         elif hop.phase == "flight" and stopping:
             enter("landing")
-            self.lander.reset()
+            hop.lander = MonopedReference(self.params, self._observation_names, self.torque_joint_names,
+                                          self.limits, self.dt)
         elif hop.phase == "flight" and on_ground:
             rise = hop.highest - hop.liftoff_height  # the flight's apex corrects the next one's
             hop.apex = max(hop.apex + HEIGHT_CORRECTION * (HOP_HEIGHT * self.leg - rise), 0.0)
@@ -275,14 +275,15 @@ class HoppingReference:
 
     def _thrust_length(self, bottom: float, apex: float) -> float:
         """The spring's rest length for the thrust from ``bottom``: it returns what lifts the body to the
-        touchdown length with the speed of an ``apex`` m rise (vertical leg, no losses)."""
+        liftoff length with the speed of an ``apex`` m rise (vertical leg, no losses)."""
         stroke = max(self.liftoff_length - bottom, 1e-3)
         work = self.mass * GRAVITY * (stroke + apex)
         return 0.5 * (bottom + self.liftoff_length) + work / (self.stiffness * stroke)
 
-    def _stance_leg(self, q, qd, hop: HopState, length: float, angle: float, torques) -> float:
-        """The stance leg: a jointed one's knee torque (into ``torques``), or the kinematic extension's
-        stroke (m, returned)."""
+    def _stance_leg(self, q, hop: HopState, leg: tuple, torques) -> float:
+        """The stance leg (``leg``: the virtual leg's figures): a jointed one's knee torque (into ``torques``),
+        or the kinematic extension's stroke (m, returned)."""
+        length, _, angle, _, rate = leg
         if self.extension is not None:
             stroke = q[self._columns[self.extension.joint]]
             if hop.phase == "thrust":
@@ -291,7 +292,6 @@ class HoppingReference:
                 return min(stroke, EXTENSION_RANGE[1])
             return stroke
         knee = self._columns["knee"]
-        rate = self._pinned_rate(q, qd)
         if hop.phase == "start":  # crouch from standing: the body's weight, and a critically damped spring
             force = self.mass * GRAVITY + self.stiffness * (self._bottom_length() - length) - (
                 2.0 * self.omega * self.mass * rate)
@@ -305,12 +305,12 @@ class HoppingReference:
         torques[self._rows["knee"]] = max(force, 0.0) * (self._leg_length(probe) - length) / 1e-5
         return 0.0
 
-    def _flight_leg(self, q, qd, angle_goal: float, torques) -> None:
+    def _flight_leg(self, q, leg: tuple, angle_goal: float, torques) -> None:
         """In flight the virtual leg is servoed to ``angle_goal`` and (a jointed one) to its touchdown
         length: critically damped goals for the leg's angle and length at ``FLIGHT_FREQUENCY``, turned
         into hip (and knee) accelerations through the leg's Jacobian and into torques through the free
         body's mass matrix, so that the swing does not throw the other joint (or the body) about."""
-        length, length_rate, angle, angle_rate = self._virtual_leg(q, qd)
+        length, length_rate, angle, angle_rate, _ = leg
         omega = FLIGHT_FREQUENCY
         wanted = [omega**2 * (angle_goal - angle) - 2.0 * omega * angle_rate]
         joints = ["hip"]
@@ -320,9 +320,9 @@ class HoppingReference:
         columns = [self._columns[j] for j in joints]
         jacobian = np.empty((len(joints), len(joints)))
         for k, column in enumerate(columns):
-            probe = qd * 0.0
+            probe = np.zeros(len(q))
             probe[column] = 1.0
-            _, rate_l, _, rate_a = self._virtual_leg(q, probe)
+            _, rate_l, _, rate_a, _ = self._virtual_leg(self.kin.frames(q, probe), q, probe)
             jacobian[:, k] = (rate_a, rate_l)[: len(joints)]
         accelerations = np.linalg.solve(jacobian, wanted)
         inverse = np.linalg.inv(self.kin.mass_matrix(q))

@@ -53,10 +53,9 @@ def make_env(**kwargs) -> "BipedEnv":
     return BipedEnv(**kwargs)
 
 
-def make_deprecated_env(old_id: str, new_id: str, **kwargs) -> "BipedEnv":
+def make_deprecated_env(old_id: str, new_id: str, why: str, **kwargs) -> "BipedEnv":
     """The entry point of a renamed id: the env it still makes, with a deprecation warning."""
-    warnings.warn(f"{old_id} is deprecated: it is the drop onto a slope, now {new_id}; the monopeds' Incline is "
-                  f"the hop up or down the slope (-Incline-v1)", DeprecationWarning, stacklevel=2)
+    warnings.warn(f"{old_id} is deprecated: its task is now {new_id}; {why}", DeprecationWarning, stacklevel=2)
     return BipedEnv(**kwargs)
 
 

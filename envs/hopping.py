@@ -83,7 +83,10 @@ class HopTracker:
         span = times[-1] - times[0] if len(times) > 1 else 0.0
         elapsed = self._since_first
         stance = self._stance_time / elapsed if elapsed > 0 else 0.0
-        (t0, x0), (t1, x1) = self.touchdowns[-2:] if len(times) > 1 else ((0.0, 0.0), (1.0, 0.0))
+        hop_speed = 0.0
+        if len(times) > 1:
+            (t0, x0), (t1, x1) = self.touchdowns[-2:]
+            hop_speed = (x1 - x0) / (t1 - t0)
         return {
             "hop_count": len(times),
             "hop_frequency": (len(times) - 1) / span if span > 0 else 0.0,
@@ -91,7 +94,7 @@ class HopTracker:
             "flight_fraction": 1.0 - stance if elapsed > 0 else 0.0,
             "apex_height": float(np.mean(self._apexes)) if self._apexes else 0.0,
             "touchdown_angle": self.touchdown_angle,
-            "hop_speed": (x1 - x0) / (t1 - t0),
+            "hop_speed": hop_speed,
         }
 
 
@@ -99,6 +102,7 @@ class Hopping:
     """What hopping changes in a walk-type task (mixed in before the walk's class)."""
 
     speed_range = HOP_SPEED_RANGE
+    reference = "hopping"
     stop_time: float | None = None
 
     def bind(self, params) -> None:

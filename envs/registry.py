@@ -25,8 +25,9 @@ DEFAULT_DT = 2.0 / 240.0
 TASK_CLASSES: dict[str, type[Task]] = {t.__name__: t for t in (Drop, Balance, SlopeDrop, Walk, InclineWalk, StairsWalk,
                                                                Hop, InclineHop, StairsHop)}
 TASK_VERSIONS = {"InclineHop": 1}  # an id's version by its task class (others: 0)
-# ids whose task was renamed: id -> (the task it still makes, the id it is now)
-DEPRECATED = {"Incline-v0": ("slope_drop", "SlopeDrop-v0")}
+# ids whose task was renamed: id -> (the task it still makes, the id it is now, what became of the old name)
+DEPRECATED = {"Incline-v0": ("slope_drop", "SlopeDrop-v0", "the monopeds' Incline is the hop up or down the slope, "
+                                                         "-Incline-v1")}
 # every body with tasks, and its task names in the record's order
 BODY_TASKS: dict[str, tuple[str, ...]] = {key: tuple(r.tasks) for key, r in RECORDS.items() if r.tasks}
 
@@ -57,18 +58,19 @@ def body_id_name(body: str) -> str:
 
 def env_id(body: str, task: str) -> str:
     """The registered id of ``body`` on ``task``."""
-    version = TASK_VERSIONS.get(record(body).tasks[task], 0) if task in record(body).tasks else 0
+    version = TASK_VERSIONS.get(record(body).tasks.get(task), 0)
     return f"bipeds/{body_id_name(body)}-{task.title().replace('_', '')}-v{version}"
 
 
-def deprecated_ids() -> dict[str, tuple[str, str, str]]:
-    """Registered ids kept for their old task: id -> (body, task it makes, its id now)."""
+def deprecated_ids() -> dict[str, tuple[str, str, str, str]]:
+    """Registered ids kept for their old task: id -> (body, task it makes, its id now, why it moved)."""
+    current = set(registered_ids())
     out = {}
     for body, tasks in BODY_TASKS.items():
-        for old, (task, new) in DEPRECATED.items():
+        for old, (task, new, why) in DEPRECATED.items():
             old_id = f"bipeds/{body_id_name(body)}-{old}"
-            if task in tasks and old_id not in registered_ids():
-                out[old_id] = (body, task, f"bipeds/{body_id_name(body)}-{new}")
+            if task in tasks and old_id not in current:
+                out[old_id] = (body, task, f"bipeds/{body_id_name(body)}-{new}", why)
     return out
 
 
@@ -87,10 +89,10 @@ def register_all() -> None:
             if env_id(body, task) not in gym.registry:
                 gym.register(env_id(body, task), entry_point="bipeds.envs.env:make_env",
                              kwargs={"body": body, "task": task}, max_episode_steps=max_episode_steps(body, task))
-    for old_id, (body, task, new_id) in deprecated_ids().items():
+    for old_id, (body, task, new_id, why) in deprecated_ids().items():
         if old_id not in gym.registry:
             gym.register(old_id, entry_point="bipeds.envs.env:make_deprecated_env",
-                         kwargs={"body": body, "task": task, "old_id": old_id, "new_id": new_id},
+                         kwargs={"body": body, "task": task, "old_id": old_id, "new_id": new_id, "why": why},
                          max_episode_steps=max_episode_steps(body, task))
 
 

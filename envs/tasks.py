@@ -84,7 +84,7 @@ class Task:
     name = ""
     scenarios: tuple[str, ...] = ()
     walks = False  # a walk on its terrain (the walking state machine's task), or a landing and balance
-    reference = "balance"  # the reference policy family: "balance" (landing + LQR) or "walking"
+    reference = "balance"  # the reference policy family: "balance" (landing + LQR), "walking" or "hopping"
     duration = 5.0  # s, the registered time limit
     default_slope_deg = 0.0
     reward_weights = REWARD_WEIGHTS

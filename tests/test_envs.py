@@ -19,7 +19,8 @@ IDS = registered_ids()
 
 def test_ids_follow_the_naming_scheme():
     assert "bipeds/M2D2Link-Drop-v0" in IDS and "bipeds/M2D4Link-SlopeDrop-v0" in IDS
-    assert "bipeds/M2D4Link-Walk-v0" in IDS and "bipeds/M2D4Link-Incline-v1" in IDS and "bipeds/M2D3Link-Stairs-v0" in IDS
+    assert "bipeds/M2D4Link-Walk-v0" in IDS and "bipeds/M2D4Link-Incline-v1" in IDS
+    assert "bipeds/M2D3Link-Stairs-v0" in IDS
     assert "bipeds/B2D7Link-Stairs-v0" in IDS and "bipeds/B2D3Link-Walk-v0" in IDS
     assert "bipeds/BF2D3Link-Balance-v0" in IDS
     spatial = ["M3D2Link", "M3D3Link", "M3D4Link", "B3D3Link", "B3D3Link10DOF", "B3D5Link", "B3D7Link", "B3D8Link",

@@ -3,6 +3,7 @@
 import warnings
 
 import gymnasium as gym
+import numpy as np
 import pytest
 
 import bipeds.envs
@@ -122,3 +123,22 @@ def test_the_hopping_gains_follow_the_body():
     assert heavy.stiffness / light.stiffness == pytest.approx((5.0 / 3.0) / 1.2)  # m g / (SAG L)
     assert heavy.touchdown_length == pytest.approx(1.2 * light.touchdown_length)
     assert heavy.speed_gain == pytest.approx(light.speed_gain * 1.2 ** 0.5)
+
+
+def test_each_environment_of_a_batch_lands_on_its_own_state():
+    """Two environments stopping in one batch: each row's landing is the one it makes alone (one landing
+    reference per environment, not one shared by the rows)."""
+    envs = [bipeds.envs.make("m2d-2link", "walk", stop_time=2.0) for _ in range(2)]
+    alone = bipeds.envs.make("m2d-2link", "walk", stop_time=2.0)
+    batch_policy, alone_policy = reference_policy(envs[0]), reference_policy(alone)
+    observations = [env.reset(seed=seed)[0] for env, seed in zip(envs, (0, 1))]
+    obs = alone.reset(seed=1)[0]
+    for _ in range(int(4.0 * 120)):
+        actions, _ = batch_policy.predict(np.stack(observations))
+        action, _ = alone_policy.predict(obs)
+        assert actions[1] == pytest.approx(action)
+        observations = [env.step(a)[0] for env, a in zip(envs, actions)]
+        obs = alone.step(action)[0]
+    assert batch_policy._hops[1].phase == "landing"
+    for env in (*envs, alone):
+        env.close()

@@ -161,7 +161,7 @@ def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str
         else:
             response = response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
                                      title, out / f"{prefix}-response.png")
-            if base.task.walks and not base.params.legs:  # a monoped's hop
+            if base.task.reference == "hopping":
                 hop_plot(trajectory, base.terrain.height, base.params.total_mass * GRAVITY, title,
                          out / f"{prefix}-hop.png")
         paths = (

@@ -18,8 +18,8 @@ from bipeds.urdf.parameters import BodyParameters
 from bipeds.urdf.planar import planar_model
 
 # the task classes a body's task names stand for (bipeds.envs' classes of these names)
-MONOPED_TASKS = {"drop": "Drop", "balance": "Balance", "slope_drop": "SlopeDrop", "walk": "Hop", "incline": "InclineHop",
-                 "stairs": "StairsHop"}
+MONOPED_TASKS = {"drop": "Drop", "balance": "Balance", "slope_drop": "SlopeDrop", "walk": "Hop",
+                 "incline": "InclineHop", "stairs": "StairsHop"}
 SAGITTAL_BIPED_TASKS = {"drop": "Drop", "balance": "Balance", "walk": "Walk", "incline": "InclineWalk",
                         "stairs": "StairsWalk"}
 SPATIAL_TASKS = {"drop": "Drop", "balance": "Balance"}
