@@ -100,9 +100,15 @@ class BipedEnv(gym.Env):
     reached (after a non-finite one, the last finite state), its reward 0 on a
     blow-up.  ``truncated`` is the registered time limit only.
 
+    **Reward**: the task's shaping terms in [0, 1] and ``success`` (1 while
+    ``is_success`` holds), weighted to sum to 1 (:mod:`bipeds.envs.rewards`):
+    an episode that never succeeds earns at most ``1 - reward_weights["success"]``
+    (by default one half) of the maximum, one per step.
+
     **Info**: ``balanced`` (balanced and still now) and ``is_success``
-    (balanced without a break for ``posture.SETTLE_TIME``; see
-    :mod:`bipeds.envs.posture`), ``reward_<term>`` (summing to the reward),
+    (the task's success condition now: for drop and balance, balanced without
+    a break for ``posture.SETTLE_TIME``; see :mod:`bipeds.envs.posture`),
+    ``reward_<term>`` (summing to the reward),
     ``time``, ``com`` / ``com_velocity`` (x, z), ``link_angles`` /
     ``link_rates`` (thesis convention, ``link_names`` order), ``pad_forces``
     (ground force on each pad, (Fx, Fz) in N), ``pad_contact``, ``torques``
@@ -264,7 +270,9 @@ class BipedEnv(gym.Env):
         self.task.start(self._reading)
         extras = self.task.measure(self._reading, state, self.time)
         self._finite_reading = self._reading
-        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras)
+        success = self.task.succeeded(self._balanced_steps * self.dt)
+        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras,
+                                               success)
 
     def step(self, action):
         action = self._check_action(action)
@@ -299,19 +307,21 @@ class BipedEnv(gym.Env):
         if not (finite and np.abs(reading.qd).max() <= MAX_RATE):
             reason = BLOW_UP_REASON
             state = None
-            weighted = dict.fromkeys(self.reward_weights, 0.0)
             extras = {}
         else:
             state = posture.assess(reading, self.task.body_goal)
             reason = state.fall_reason if self.terminate_when_fallen else None
             extras = self.task.measure(reading, state, self.time)
-            terms = self.task.reward_terms(state, reading, action)
-            weighted = {k: self.reward_weights[k] * v for k, v in terms.items()}
         self._count_balanced(state)
-        info = self._info(reading, state, weighted, extras)
+        success = reason is None and self.task.succeeded(self._balanced_steps * self.dt)
+        if state is None:
+            weighted = dict.fromkeys(self.reward_weights, 0.0)
+        else:
+            terms = {**self.task.reward_terms(state, reading, action), "success": float(success)}
+            weighted = {k: self.reward_weights[k] * v for k, v in terms.items()}
+        info = self._info(reading, state, weighted, extras, success)
         if reason is not None:
             info["termination_reason"] = reason
-            info["is_success"] = False
         if finite:  # the state reached, a runaway one included; a non-finite one leaves the last finite state
             self._finite_reading = reading
         observation = self._observation(self._finite_reading)
@@ -381,13 +391,13 @@ class BipedEnv(gym.Env):
         """Advance the run of consecutive balanced steps (``is_success`` needs SETTLE_TIME of it)."""
         self._balanced_steps = self._balanced_steps + 1 if state is not None and state.balanced else 0
 
-    def _info(self, reading, state, weighted: dict[str, float], extras: dict) -> dict:
+    def _info(self, reading, state, weighted: dict[str, float], extras: dict, success: bool) -> dict:
         info = {f"reward_{k}": v for k, v in weighted.items()}
         info.update(extras)
         info.update(
             time=self.time,
             balanced=state is not None and state.balanced,
-            is_success=self.task.succeeded(self._balanced_steps * self.dt),
+            is_success=success,
             com=reading.com, com_velocity=reading.com_velocity,
             link_angles=reading.link_angles, link_rates=reading.link_rates,
             pad_forces=reading.pad_forces, pad_contact=reading.pad_contact,

@@ -6,10 +6,11 @@ tasks are the bipeds' walks (:mod:`bipeds.envs.walking`: the same
 ``target_speed``, ``speed_change``, ``distance``, terrain keywords and
 success on arrival), started standing on the foot, with these differences:
 
-* ``target_speed`` may be 0: hopping in place.  A command of 0 in force at
-  the end succeeds once the body has hopped for ``IN_PLACE_TIME`` s since
-  the command began without its centre of mass straying more than
-  ``IN_PLACE_RADIUS`` from where it was then.
+* ``target_speed`` may be 0: hopping in place.  A command of 0 succeeds
+  while the body has hopped for ``IN_PLACE_TIME`` s since the command began,
+  at least ``MIN_HOP_RATE`` hops a second over the last ``IN_PLACE_TIME`` s
+  (standing still is not hopping), without its centre of mass straying more
+  than ``IN_PLACE_RADIUS`` from where it was then.
 * ``stop_time`` (s): from then on the command is to land and balance; the
   episode succeeds as a balance does (balanced and still for
   ``posture.SETTLE_TIME`` at the end, :mod:`bipeds.envs.posture`).
@@ -30,6 +31,7 @@ from bipeds.envs.walking import SPEED_RANGE, InclineWalk, StairsWalk, Walk
 HOP_SPEED_RANGE = (0.0, SPEED_RANGE[1])  # m/s: 0 is hopping in place
 IN_PLACE_TIME = 5.0  # s of hopping in place that a command of 0 asks for
 IN_PLACE_RADIUS = 0.5  # m the centre of mass may stray while hopping in place
+MIN_HOP_RATE = 1.0  # hops per second that hopping in place asks for
 MIN_FLIGHT = 0.04  # s off the ground before a touchdown counts as a hop (shorter: contact chatter)
 
 
@@ -143,7 +145,10 @@ class Hopping:
         if self.stopping(self._time):
             return balanced_time >= posture.SETTLE_TIME - 1e-9
         if self._in_place_since is not None:
-            return self._time - self._in_place_since[0] >= IN_PLACE_TIME - 1e-9 and self._stray <= IN_PLACE_RADIUS
+            window = self._time - IN_PLACE_TIME
+            recent = sum(t > window for t, _ in self.gait.touchdowns[-math.ceil(MIN_HOP_RATE * IN_PLACE_TIME):])
+            return (window >= self._in_place_since[0] - 1e-9 and self._stray <= IN_PLACE_RADIUS
+                    and recent >= MIN_HOP_RATE * IN_PLACE_TIME)
         return super().succeeded(balanced_time)
 
 

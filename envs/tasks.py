@@ -1,8 +1,9 @@
 """Tasks: the reset distribution, the reward terms and the push schedule.
 
 One task class serves every body it makes sense for.  Rewards are
-dm_control-style tolerance terms in [0, 1], weighted to sum to at most 1 per
-step; success and falling are defined once, in :mod:`bipeds.envs.posture`.
+dm_control-style tolerance terms in [0, 1] and the success term, weighted to
+sum to at most 1 per step (:mod:`bipeds.envs.rewards`); success and falling
+are defined once, in :mod:`bipeds.envs.posture`.
 
 * ``drop`` (thesis 6.1): released above the ground; scenarios ``"thesis"``
   (Tables 6.2, 6.4, 6.6: launched at 2 m/s forward, 5 m/s up), ``"still"``
@@ -41,21 +42,21 @@ import numpy as np
 
 from bipeds.checks import checked_choice, checked_number, checked_range
 from bipeds.envs import posture
-from bipeds.envs.rewards import tolerance
+from bipeds.envs.rewards import tolerance, with_success
 from bipeds.urdf.bodies import RECORDS, record
 from bipeds.urdf.dh import BASE_ROWS, rotation_of
 from bipeds.urdf.model import FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS, BodyParameters
 from bipeds.urdf.poses import free_leg_pose, level_extensions
 
-REWARD_WEIGHTS = {"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15}
+REWARD_WEIGHTS = with_success({"upright": 0.35, "over_support": 0.30, "still": 0.20, "effort": 0.15})
 PUSH_DURATION = 0.1  # s over which a push impulse is spread
 STILL_DROP_RAISE = 0.5  # m the "still" drop is raised above the thesis height
 BEARING_TOLERANCE = 1e-3  # m: a standing body's pads this close to its lowest one share its weight
 
 
 def reward_terms(state: posture.Posture, action: np.ndarray) -> dict[str, float]:
-    """Unweighted tolerance terms in [0, 1] for balancing (all tasks here).
+    """Unweighted shaping terms in [0, 1] for balancing (all tasks here; the environment adds ``success``).
 
     They reward what success asks for (:mod:`~bipeds.envs.posture`): the centre
     of mass over a pad *on the ground* (in the air it earns nothing, so hopping
@@ -75,8 +76,8 @@ class Task:
     """Base task; subclasses define ``scenarios`` and ``initial_state``.
 
     The environment asks a task for the reset state, the external push, the
-    reward terms of each step (``reward_terms``, weighted by
-    ``reward_weights``), the task's own ``info`` entries (``measure``) and
+    shaping terms of each step (``reward_terms``; with the environment's
+    ``success`` term weighted by ``reward_weights``), the task's own ``info`` entries (``measure``) and
     success (``succeeded``: by default balanced and still for
     ``posture.SETTLE_TIME``).
     """

@@ -32,7 +32,7 @@ import numpy as np
 
 from bipeds.checks import checked_choice, checked_integer, checked_number
 from bipeds.envs.gait import GaitTracker
-from bipeds.envs.rewards import tolerance
+from bipeds.envs.rewards import tolerance, with_success
 from bipeds.envs.tasks import Task
 from bipeds.envs.terrain import Stairs
 from bipeds.urdf.poses import level_extensions
@@ -43,7 +43,7 @@ SPEED_TOLERANCE = 0.25  # fraction of the commanded speed
 STAIRS_MARGIN = 0.3  # m past the last tread that counts as "reached the bottom (top)"
 DEFAULT_DISTANCE = 3.0  # m, a walk's distance unless a slow command's episode fits less (Walk.reach)
 DISTANCE_RANGE = (0.5, 20.0)  # m
-WALK_REWARD_WEIGHTS = {"speed": 0.5, "upright": 0.3, "effort": 0.2}
+WALK_REWARD_WEIGHTS = with_success({"speed": 0.6, "upright": 0.2, "effort": 0.2})
 
 
 class Walk(Task):

@@ -138,7 +138,8 @@ def test_reward_terms_sum_to_the_reward_and_lie_in_unit_interval(env_id):
         for _ in range(50):
             _, reward, terminated, truncated, info = env.step(env.action_space.sample())
             terms = {k: v for k, v in info.items() if k.startswith("reward_")}
-            assert set(terms) == {"reward_upright", "reward_over_support", "reward_still", "reward_effort"}
+            assert set(terms) == {"reward_success", "reward_upright", "reward_over_support", "reward_still",
+                                  "reward_effort"}
             assert sum(terms.values()) == pytest.approx(reward)
             assert 0.0 <= reward <= 1.0
             if terminated or truncated:
