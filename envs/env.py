@@ -20,6 +20,7 @@ from bipeds.envs import posture
 from bipeds.envs.contact import CONTACT_MODELS, SpatialThesisPads, ThesisPads
 from bipeds.envs.registry import task_class, task_variant
 from bipeds.envs.terrain import Terrain
+from bipeds.urdf.actuators import speed_envelope
 from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS
@@ -74,7 +75,8 @@ class BipedEnv(gym.Env):
     **Action** (``Box(-1, 1)``): one entry per actuated revolute joint (in
     ``torque_joint_names`` order, scaled by the body's ``torque_limits`` in
     N m: three body weights at each joint's lever (bipeds.urdf.actuators), or per joint the
-    ``torque_limits`` keyword's),
+    ``torque_limits`` keyword's; a driving torque falls off from 50 rad/s to nothing at 100, as a
+    motor's does: ``actuators.speed_envelope``),
     then one per kinematic leg extension (-1 .. 0 .. 1 mapped linearly
     onto its travel ``EXTENSION_RANGE``, 0 = no extension, servoed in position).
 
@@ -200,6 +202,7 @@ class BipedEnv(gym.Env):
         self.observation_space = spaces.Box(-np.inf, np.inf, (len(self.observation_names),), np.float32)
         self.torque_joint_names = self.body.torque_joint_names
         self._torques = np.zeros(len(self.body.torque_joints))
+        self._torque_rates = [self.body.velocity_names.index(j) for j in self.torque_joint_names]  # in a reading's qd
         self._torso = self.body.body_link
         self._start_com = np.zeros(3)
         self._servo_forces = [EXTENSION_FORCE] * len(self.body.servo_joints)
@@ -278,7 +281,7 @@ class BipedEnv(gym.Env):
         action = self._check_action(action)
         body = self.body
         n_torque = len(body.torque_joints)
-        self._torques = action[:n_torque] * body.torque_limits
+        self._torques = speed_envelope(action[:n_torque] * body.torque_limits, self._reading.qd[self._torque_rates])
         if body.servo_joints:
             stroke = action[n_torque:]
             targets = np.where(stroke < 0, -EXTENSION_RANGE[0], EXTENSION_RANGE[1]) * stroke

@@ -269,6 +269,25 @@ def test_full_scale_random_actions_topple_the_body_without_a_blow_up(env_id):
         env.close()
 
 
+def test_random_actions_that_whipped_a_knee_into_a_runaway_topple_the_body():
+    """Issue 21: `bipeds eval bipeds/B2D5Link-Balance-v0 --policy random --episodes 1000` blew up on seeds
+    285, 871 and 964 (a knee past 300 rad/s); the actuators' speed envelope now holds them."""
+    from bipeds.train.evaluate import evaluate
+    from bipeds.train.policies import RandomPolicy
+
+    result = evaluate("bipeds/B2D5Link-Balance-v0", RandomPolicy, [285, 871, 964], progress=False)
+    assert result["blow_ups"] == 0 and result["falls"] == 3
+
+
+def test_the_speed_envelope_takes_only_driving_torque_past_the_rated_speed():
+    from bipeds.urdf.actuators import NO_LOAD_SPEED, RATED_SPEED, speed_envelope
+
+    torques = np.array([10.0, 10.0, 10.0, -10.0, 10.0, -10.0])
+    speeds = np.array([RATED_SPEED, (RATED_SPEED + NO_LOAD_SPEED) / 2, NO_LOAD_SPEED + 1, -NO_LOAD_SPEED,
+                       -NO_LOAD_SPEED - 1, 2 * NO_LOAD_SPEED])
+    np.testing.assert_allclose(speed_envelope(torques, speeds), [10.0, 5.0, 0.0, 0.0, 10.0, -10.0])
+
+
 def test_physics_blow_up_ends_the_episode_with_a_reason():
     env = bipeds.make("m2d-3link", "drop", scenario="still", terminate_when_fallen=False)
     try:

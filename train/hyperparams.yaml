@@ -20,12 +20,16 @@ default:
   eval_episodes: 10
   checkpoint_freq: 100000
 
-# The balancing tasks (drop, balance) pay only for a still body over a pad on the
-# ground (bipeds.envs.tasks.reward_terms); these agents get 600k steps.
+# The balancing tasks (drop, balance) pay half of each step's reward only while
+# the body has been balanced and still for 0.25 s (bipeds.envs.rewards); these
+# agents get 600k steps.
 bipeds/M2D2Link-Drop-v0: {total_timesteps: 600000}
-bipeds/M2D2Link-Balance-v0: {total_timesteps: 600000}
+# m2d-2link's extension is a position servo: exploration std 0.22 of its travel lifts the pad off the
+# ground every few steps, so the body is never balanced for 0.25 s and the success term never pays
+# (600k steps at the default std learnt a chatter that earns the shaping alone: 252 of 600)
+bipeds/M2D2Link-Balance-v0: {total_timesteps: 1000000, log_std_init: -2.8}
 bipeds/M2D3Link-Drop-v0: {total_timesteps: 600000}
-bipeds/M2D3Link-Balance-v0: {total_timesteps: 600000}
+bipeds/M2D3Link-Balance-v0: {total_timesteps: 1200000}  # still rising at 600k (success 20 %)
 bipeds/M2D4Link-Drop-v0: {total_timesteps: 600000}
 bipeds/M2D4Link-Balance-v0: {total_timesteps: 600000}
 # the bipeds stand with a few N m at the hips: exploration std 0.06 of the

@@ -16,6 +16,13 @@ with two it falls).  Landings peak higher for a few milliseconds at the impact, 
 without changing their outcome.  Full-scale random actions then flail the limbs (a light foot or shank
 reaches a few hundred rad/s) and topple the body.  The limits follow ``link_masses`` and
 ``link_lengths``; the env's ``torque_limits`` keyword replaces them per joint.
+
+An actuator's torque also falls with speed, as a motor's does (``speed_envelope``): full up to
+``RATED_SPEED``, then linearly to nothing at ``NO_LOAD_SPEED`` while it drives the joint the way it
+turns (braking torque is whole at any speed).  The reference policies stay below the rated speed (their
+fastest joint, m2d-4link's knee on stairs, turns at 47 rad/s), so the envelope leaves them alone; it
+stops a random action from whipping a light shank or foot into a runaway (b2d-5link and b2d-7link:
+1-4 blow-ups in 1 000 random episodes without it, none with it).
 """
 
 from __future__ import annotations
@@ -29,6 +36,14 @@ from bipeds.urdf.model import BodyModel
 from bipeds.urdf.parameters import GRAVITY
 
 TORQUE_LIMIT_WEIGHTS = 3.0  # body weights at the joint's lever
+RATED_SPEED = 50.0  # rad/s: full torque up to this joint speed
+NO_LOAD_SPEED = 100.0  # rad/s: no driving torque from this joint speed on
+
+
+def speed_envelope(torques: np.ndarray, speeds: np.ndarray) -> np.ndarray:
+    """The part of ``torques`` (N m) the actuators deliver at joint ``speeds`` (rad/s; module docstring)."""
+    share = np.clip((NO_LOAD_SPEED - np.abs(speeds)) / (NO_LOAD_SPEED - RATED_SPEED), 0.0, 1.0)
+    return np.where(torques * speeds > 0.0, torques * share, torques)
 
 
 def with_torque_limits(model: BodyModel) -> BodyModel:
