@@ -201,11 +201,19 @@ def _train(args) -> str:
     if args.seeds is not None or args.ray is not None:
         return _train_seeds(args, command)
     run_dir = train(args.env_id, seed=args.seed or 0, run_dir=Path(args.out) if args.out else None,
-                    overrides=_key_values(args.set, "--set"), config_path=Path(args.config or HYPERPARAMS),
+                    overrides=_overrides(args), config_path=Path(args.config or HYPERPARAMS),
                     resume=Path(args.resume) if args.resume else None,
                     progress=not args.no_progress and sys.stderr.isatty(), command=command)
     lines = [run_dir, ship(run_dir, args.env_id)] if args.ship else [run_dir]
     return "\n".join(map(str, lines))
+
+
+def _overrides(args) -> dict:
+    """``--set`` and ``--init`` as hyperparameter overrides."""
+    overrides = _key_values(args.set, "--set")
+    if args.init is not None:
+        overrides["init"] = args.init
+    return overrides
 
 
 def _train_seeds(args, command: str) -> str:
@@ -218,7 +226,7 @@ def _train_seeds(args, command: str) -> str:
     seeds = args.seeds if args.seeds is not None else [args.seed or 0]
     if len(set(seeds)) != len(seeds):
         raise ValueError(f"--seeds must not repeat a seed, got {seeds}")
-    folders = train_seeds(args.env_id, seeds, Path(args.out) if args.out else None, _key_values(args.set, "--set"),
+    folders = train_seeds(args.env_id, seeds, Path(args.out) if args.out else None, _overrides(args),
                           Path(args.config or HYPERPARAMS), command, args.workers, args.ray,
                           progress=not args.no_progress)
     lines = [*folders, ship(best_run(folders), args.env_id)] if args.ship else folders
@@ -329,6 +337,9 @@ def _parser() -> Parser:
     _parallel_options(training, "training runs (one per seed)")
     training.add_argument("--config", help="hyperparameter YAML keyed by id (default: bipeds/train/hyperparams.yaml)")
     training.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="override hyperparameters")
+    training.add_argument("--init", choices=("none", "reference"),
+                          help="'reference': kickstart PPO by cloning the reference policy, then fine-tune with a "
+                               "decaying imitation term (default: the hyperparameters' init, 'none')")
     training.add_argument("--out", help="run folder (default runs/<Id>-seed<S>); with --seeds or --ray, the folder "
                                         "that holds the runs' <Id>-seed<S> folders (default runs/)")
     training.add_argument("--resume", help="checkpoint .zip to continue from (its vecnormalize.pkl beside it)")

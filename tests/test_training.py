@@ -113,3 +113,51 @@ def test_seeds_train_as_ray_tasks_as_in_one_process(one_process_seeds, tmp_path)
     finally:
         ray.shutdown()
     _same_runs(one_process_seeds, on_ray)
+
+
+def test_kickstart_records_the_reference_actions_it_executes_with_noise():
+    import gymnasium as gym
+
+    from bipeds.baselines import reference_policy
+    from bipeds.train import kickstart
+
+    demos = kickstart.demonstrations("bipeds/M2D2Link-Balance-v0", steps=50, seed=7, noise=0.0)
+    env = gym.make("bipeds/M2D2Link-Balance-v0")
+    try:
+        policy = reference_policy(env)
+        observation, _ = env.reset(seed=7)
+        for k in range(50):
+            action = policy.predict(observation)[0]
+            np.testing.assert_allclose(demos["observations"][k], observation)
+            np.testing.assert_allclose(demos["actions"][k], np.clip(action, -1, 1))
+            observation, *_ = env.step(action)
+    finally:
+        env.close()
+    noisy = kickstart.demonstrations("bipeds/M2D2Link-Balance-v0", steps=50, seed=7, noise=0.05)
+    assert not np.allclose(noisy["observations"][10:], demos["observations"][10:])  # the noise moves the states
+
+
+def test_kickstart_returns_and_decay():
+    from bipeds.train.kickstart import IMITATION_DECAY, discounted_returns, imitation_weight
+
+    returns = discounted_returns(np.array([1.0, 1.0, 1.0, 2.0]), np.array([False, False, True, True]), 0.5)
+    np.testing.assert_allclose(returns, [1.75, 1.5, 1.0, 2.0])
+    assert imitation_weight(0.0) == 1.0 and imitation_weight(IMITATION_DECAY / 2) == 0.5
+    assert imitation_weight(IMITATION_DECAY) == 0.0 and imitation_weight(1.0) == 0.0
+    with pytest.raises(ValueError, match="init must be one of"):
+        load_config("bipeds/M2D3Link-Drop-v0", overrides={"init": "expert"})
+
+
+def test_kickstarted_run_clones_then_trains_and_loads(tmp_path, monkeypatch):
+    from bipeds.train import kickstart
+
+    monkeypatch.setattr(kickstart, "DEMO_STEPS", 700)  # one whole reference episode (600 steps) and a part
+    monkeypatch.setattr(kickstart, "BC_EPOCHS", 2)
+    run = train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides={**SMOKE, "init": "reference"},
+                progress=False, command="pytest kickstart")
+    record = yaml.safe_load((run / "kickstart.yaml").read_text())
+    assert record["demonstration_steps"] == 700 and record["demonstration_episodes"] == 1
+    assert record["demonstration_success_rate"] == 1.0 and np.isfinite(record["cloning_loss"])
+    assert yaml.safe_load((run / "config.yaml").read_text())["hyperparameters"]["init"] == "reference"
+    agent = load_agent(run / "model.zip")
+    assert agent.predict(np.zeros(11, np.float32))[0].shape == (2,)

@@ -4,6 +4,7 @@ default:
   n_envs: 2
   vec_env: dummy            # dummy | subproc (dummy was faster on 2 cores)
   normalize: true           # VecNormalize observations and rewards
+  init: none                # none | reference: kickstarted by the reference policy (bipeds.train.kickstart)
   total_timesteps: 400000
   policy: MlpPolicy
   net_arch: [64, 64]
@@ -23,12 +24,12 @@ default:
 # The balancing tasks (drop, balance) pay half of each step's reward only while
 # the body has been balanced and still for 0.25 s (bipeds.envs.rewards); these
 # agents get 600k steps.
-bipeds/M2D2Link-Drop-v0: {total_timesteps: 600000}
+bipeds/M2D2Link-Drop-v0: {total_timesteps: 1000000, log_std_init: -2.8}  # the extension, as for its balance
 # m2d-2link's extension is a position servo: exploration std 0.22 of its travel lifts the pad off the
 # ground every few steps, so the body is never balanced for 0.25 s and the success term never pays
 # (600k steps at the default std learnt a chatter that earns the shaping alone: 252 of 600)
 bipeds/M2D2Link-Balance-v0: {total_timesteps: 1000000, log_std_init: -2.8}
-bipeds/M2D3Link-Drop-v0: {total_timesteps: 600000}
+bipeds/M2D3Link-Drop-v0: {total_timesteps: 1200000}
 bipeds/M2D3Link-Balance-v0: {total_timesteps: 1200000}  # still rising at 600k (success 20 %)
 bipeds/M2D4Link-Drop-v0: {total_timesteps: 600000}
 bipeds/M2D4Link-Balance-v0: {total_timesteps: 600000}

@@ -22,7 +22,10 @@ import numpy as np
 import yaml
 from stable_baselines3.common.callbacks import BaseCallback
 
+from bipeds.train import kickstart
+
 HYPERPARAMS = Path(__file__).resolve().parent / "hyperparams.yaml"
+INITS = ("none", "reference")  # PPO from scratch, or kickstarted by the reference policy (bipeds.train.kickstart)
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "clip_range", "ent_coef")
 
 
@@ -39,6 +42,8 @@ def load_config(env_id: str, path: Path = HYPERPARAMS, overrides: dict | None = 
         config[key] = value
     if config["vec_env"] not in ("dummy", "subproc"):
         raise ValueError(f"vec_env must be 'dummy' or 'subproc', got {config['vec_env']!r}")
+    if config["init"] not in INITS:
+        raise ValueError(f"init must be one of {INITS}, got {config['init']!r}")
     for key in ("n_envs", "total_timesteps", "n_steps", "batch_size", "eval_freq", "eval_episodes"):
         if not isinstance(config[key], int) or config[key] < 1:
             raise ValueError(f"{key} must be a positive integer, got {config[key]!r}")
@@ -111,12 +116,17 @@ def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: di
         eval_env = VecNormalize(eval_env, norm_obs=True, norm_reward=False, training=False)
 
     ppo_kwargs = {k: config[k] for k in PPO_KEYS}
+    kickstarted = config["init"] == "reference" and not resume
     if resume:
         model = PPO.load(str(resume), env=env, device="cpu", tensorboard_log=str(run_dir / "tb"))
     else:
-        model = PPO(config["policy"], env, seed=seed, device="cpu", verbose=0, tensorboard_log=str(run_dir / "tb"),
-                    policy_kwargs={"net_arch": list(config["net_arch"]), "log_std_init": config["log_std_init"]},
-                    **ppo_kwargs)
+        algorithm = kickstart.kickstarted_ppo_class() if kickstarted else PPO
+        model = algorithm(config["policy"], env, seed=seed, device="cpu", verbose=0,
+                          tensorboard_log=str(run_dir / "tb"),
+                          policy_kwargs={"net_arch": list(config["net_arch"]), "log_std_init": config["log_std_init"]},
+                          **ppo_kwargs)
+    if kickstarted:
+        _kickstart(model, env_id, env if config["normalize"] else None, config["gamma"], seed, run_dir)
 
     started = time.time()
     every = max(1, config["eval_freq"] // config["n_envs"])
@@ -133,6 +143,24 @@ def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: di
     env.close()
     eval_env.close()
     return run_dir
+
+
+def _kickstart(model, env_id: str, normaliser, gamma: float, seed: int, run_dir: Path) -> None:
+    """Clone the reference into ``model`` before PPO (bipeds.train.kickstart); ``kickstart.yaml`` records
+    the demonstrations and the cloning loss."""
+    started = time.time()
+    demos = kickstart.demonstrations(env_id, kickstart.DEMO_STEPS)
+    if normaliser is not None:
+        kickstart.start_normaliser(normaliser, demos, gamma)
+        normalise, scale = normaliser.normalize_obs, normaliser.normalize_reward
+    else:
+        normalise = scale = np.asarray
+    model.imitation = kickstart.Imitation(model, demos, normalise, gamma, scale, seed)
+    loss = model.imitation.clone()
+    (run_dir / "kickstart.yaml").write_text(yaml.safe_dump({
+        "demonstration_steps": len(demos["actions"]), "demonstration_episodes": len(demos["success"]),
+        "demonstration_success_rate": float(np.mean(demos["success"])) if len(demos["success"]) else None,
+        "cloning_loss": loss, "wall_time_s": round(time.time() - started, 2)}, sort_keys=False))
 
 
 def train_seeds(env_id: str, seeds, out: Path | None = None, overrides: dict | None = None,
