@@ -6,12 +6,12 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 600000
+  total_timesteps: 1000000
   policy: MlpPolicy
   net_arch:
   - 64
   - 64
-  log_std_init: -1.5
+  log_std_init: -2.8
   learning_rate: 0.0003
   n_steps: 1024
   batch_size: 128
@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 504.68291510000006
-  success_rate: 0.0
-  timesteps: 600000
+  return_mean: 314.6309721
+  success_rate: 0.2
+  timesteps: 900000

@@ -6,7 +6,7 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 600000
+  total_timesteps: 1200000
   policy: MlpPolicy
   net_arch:
   - 64
@@ -24,6 +24,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 569.8507576
-  success_rate: 0.3
-  timesteps: 600000
+  return_mean: 533.6689288
+  success_rate: 1.0
+  timesteps: 960000

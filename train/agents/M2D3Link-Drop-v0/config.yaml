@@ -6,7 +6,8 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
-  total_timesteps: 600000
+  init: none
+  total_timesteps: 1200000
   policy: MlpPolicy
   net_arch:
   - 64
@@ -24,6 +25,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 498.89238050000006
-  success_rate: 0.1
-  timesteps: 580000
+  return_mean: 438.4466067
+  success_rate: 0.9
+  timesteps: 1160000

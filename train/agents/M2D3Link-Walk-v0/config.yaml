@@ -6,6 +6,7 @@ hyperparameters:
   n_envs: 2
   vec_env: dummy
   normalize: true
+  init: none
   total_timesteps: 1200000
   policy: MlpPolicy
   net_arch:
@@ -24,6 +25,6 @@ hyperparameters:
   eval_episodes: 10
   checkpoint_freq: 100000
 shipped:
-  return_mean: 1050.1937415
-  success_rate: 0.0
-  timesteps: 1020000
+  return_mean: 802.201604
+  success_rate: 0.6
+  timesteps: 1120000
