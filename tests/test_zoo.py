@@ -38,7 +38,8 @@ def test_zoo_train_enjoy_and_record_video_run_on_an_id(tmp_path):
     run = tmp_path / "logs" / "ppo" / "bipeds-M2D2Link-Balance-v0_1"
     assert (run / "bipeds-M2D2Link-Balance-v0.zip").exists()
     assert (run / "bipeds-M2D2Link-Balance-v0" / "vecnormalize.pkl").exists()
-    assert "log_std_init=-1.5" in (run / "bipeds-M2D2Link-Balance-v0" / "config.yml").read_text()  # the zoo's record
+    shipped_std = load_config("bipeds/M2D2Link-Balance-v0")["log_std_init"]
+    assert f"log_std_init={shipped_std}" in (run / "bipeds-M2D2Link-Balance-v0" / "config.yml").read_text()  # the zoo's record
     out = _zoo("-m", "bipeds.train.zoo", "enjoy", "--algo", "ppo", "--env", ID, "-f", "logs", "--no-render",
                "-n", "200", "--deterministic", cwd=tmp_path)
     assert "Mean episode length" in out
