@@ -52,6 +52,15 @@ class ObservationLayout:
         return obs[:n], obs[n:2 * n], obs[2 * n:] > 0.5
 
 
+def _mean(values: np.ndarray, columns: list[int]) -> float:
+    """The mean of one or two entries of ``values``, as numpy's ``mean`` rounds it, without its overhead
+    (the controller takes a dozen every step)."""
+    if len(columns) == 1:
+        return float(values[columns[0]])
+    first, second = columns
+    return (float(values[first]) + float(values[second])) / 2.0
+
+
 class DoubleSupportReference:
     """Virtual-leg landing and balance on both feet (see module docstring)."""
 
@@ -91,7 +100,7 @@ class DoubleSupportReference:
 
     def virtual_observation(self, obs: np.ndarray) -> np.ndarray:
         q, qd, contact = self.layout.split(obs)
-        return np.concatenate([[q[c].mean() for c in self._pairs], [qd[c].mean() for c in self._pairs],
+        return np.concatenate([[_mean(q, c) for c in self._pairs], [_mean(qd, c) for c in self._pairs],
                                [float(contact[c].any()) for c in self._pad_pairs]])
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
@@ -106,7 +115,7 @@ class DoubleSupportReference:
         q, qd, _ = self.layout.split(obs)
         virtual_torques = virtual_action[: len(self.monoped.torque_limits)] * self.monoped.torque_limits
         torques = np.array([
-            0.5 * virtual_torques[row] - kp * (q[col] - q[pair].mean()) - kd * (qd[col] - qd[pair].mean())
+            0.5 * virtual_torques[row] - kp * (q[col] - _mean(q, pair)) - kd * (qd[col] - _mean(qd, pair))
             for row, col, pair, (kp, kd) in zip(self._virtual_row, self._torque_columns, self._mean_columns,
                                                  self._pairing)])
         return np.concatenate([np.clip(torques / self._torque_limits, -1, 1), self._strokes])

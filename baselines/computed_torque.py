@@ -54,19 +54,21 @@ class ComputedTorque:
         for k, joint in enumerate(actuated):
             self.S[list(joint_names).index(joint), k] = 1.0
 
-    def point_jacobian(self, q: np.ndarray, pad: Pad) -> np.ndarray:
-        """2 x n: the velocity of ``pad``'s centre per unit joint rate."""
+    def point_jacobian(self, q: np.ndarray, pad: Pad, jacobians: dict | None = None) -> np.ndarray:
+        """2 x n: the velocity of ``pad``'s centre per unit joint rate (``jacobians``: the kinematics'
+        ``velocity_jacobians(q)``, when the caller has them)."""
         along, below = self.params.pad_center(pad)
-        return np.array([self.kin.point(self.kin.frames(q, e), pad.parent, along, below)[2:]
-                         for e in np.eye(self.n)]).T
+        jacobians = self.kin.velocity_jacobians(q) if jacobians is None else jacobians
+        return np.array(self.kin.point(jacobians, pad.parent, along, below)[2:])
 
     def solve(self, q: np.ndarray, qd: np.ndarray, demand: Demand) -> np.ndarray:
         n, m = self.n, self.S.shape[1]
         frames, ahead = self.kin.frames(q, qd), self.kin.frames(q + STEP * qd, qd)
         jacobians, drifts = [], []
+        rows_per_rate = self.kin.velocity_jacobians(q) if demand.supports else None
         for pad in demand.supports:
             along, below = self.params.pad_center(pad)
-            jacobians.append(self.point_jacobian(q, pad))
+            jacobians.append(self.point_jacobian(q, pad, rows_per_rate))
             now = np.array(self.kin.point(frames, pad.parent, along, below)[2:])
             drifts.append((np.array(self.kin.point(ahead, pad.parent, along, below)[2:]) - now) / STEP)
         J = np.vstack(jacobians) if jacobians else np.zeros((0, n))

@@ -27,12 +27,20 @@ from bipeds.urdf.parameters import BodyParameters
 MAX_LEAN = 0.6  # rad a stance leg may lean to bring the centre of mass over its foot (eq 5.26)
 
 
-def _rotation(axis, angle: float) -> np.ndarray:
-    """Rodrigues' rotation about unit ``axis``."""
+def _cross_matrix(axis) -> np.ndarray:
+    """The cross-product matrix of unit ``axis``: Rodrigues' constant."""
     x, y, z = axis
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+_IDENTITY3, _IDENTITY4 = np.eye(3), np.eye(4)
+
+
+def _rotation(axis, angle: float, cross: np.ndarray | None = None) -> np.ndarray:
+    """Rodrigues' rotation about unit ``axis`` (``cross``: its :func:`_cross_matrix`, when kept)."""
+    K = _cross_matrix(axis) if cross is None else cross
     c, s = math.cos(angle), math.sin(angle)
-    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + s * K + (1.0 - c) * K @ K
+    return _IDENTITY3 + s * K + (1.0 - c) * K @ K
 
 
 def _origin(joint: Joint) -> np.ndarray:
@@ -54,6 +62,12 @@ class TreeKinematics:
         self.model = model
         self.joint_names = tuple(j.name for j in model.movable_joints)
         self._origins = {link.name: _origin(link.joint) for link in model.links if link.joint is not None}
+        # per link, parents first: (name, joint or None, parent, origin, kind, axis, its cross-product matrix)
+        self._chain = tuple(
+            (link.name, None, None, None, None, None, None) if link.joint is None else
+            (link.name, link.joint.name, link.joint.parent, self._origins[link.name], link.joint.kind,
+             np.asarray(link.joint.axis, float), _cross_matrix(link.joint.axis))
+            for link in model.links)
         masses = [(link.name, link.inertial) for link in model.links if link.inertial and link.inertial.mass > 0]
         self._masses = [(name, inertial.mass, np.array([*inertial.com, 1.0])) for name, inertial in masses]
         self.total_mass = sum(m for _, m, _ in self._masses)
@@ -62,17 +76,16 @@ class TreeKinematics:
         """4x4 world transform of every link frame for joint values ``q`` (array or name -> value)."""
         values = q if isinstance(q, dict) else dict(zip(self.joint_names, q))
         out = {}
-        for link in self.model.links:
-            joint = link.joint
+        for name, joint, parent, origin, kind, axis, cross in self._chain:
             if joint is None:
-                out[link.name] = np.eye(4) if base is None else np.asarray(base, float)
+                out[name] = np.eye(4) if base is None else np.asarray(base, float)
                 continue
-            motion = np.eye(4)
-            if joint.kind == "revolute":
-                motion[:3, :3] = _rotation(joint.axis, values.get(joint.name, 0.0))
-            elif joint.kind == "prismatic":
-                motion[:3, 3] = np.asarray(joint.axis) * values.get(joint.name, 0.0)
-            out[link.name] = out[joint.parent] @ self._origins[link.name] @ motion
+            motion = _IDENTITY4.copy()
+            if kind == "revolute":
+                motion[:3, :3] = _rotation(axis, values.get(joint, 0.0), cross)
+            elif kind == "prismatic":
+                motion[:3, 3] = axis * values.get(joint, 0.0)
+            out[name] = out[parent] @ origin @ motion
         return out
 
     def center_of_mass(self, frames: dict[str, np.ndarray]) -> np.ndarray:
@@ -97,6 +110,14 @@ class PlanarKinematics:
         self.joint_names = tuple(joint_names)
         self._column = {name: k for k, name in enumerate(self.joint_names)}
         self.total_mass = params.total_mass
+        self._identity = np.eye(len(self.joint_names))
+        # per segment, parents first: (name, parent, prismatic, joint column, attach point, lateral offset,
+        # zero-pose angle, parent's zero-pose angle); frames() runs every control step
+        self._chain = tuple(
+            (seg.name, None, False, self._column["root_pitch"], 0.0, 0.0, seg.angle, 0.0) if seg.parent is None else
+            (seg.name, seg.parent, seg.kind == "prismatic", self._column[seg.joint], params.attach_point(seg),
+             seg.lateral, seg.angle, params.segment(seg.parent).angle)
+            for seg in params.segments)
 
     def joint_vector(self, hip_x: float, hip_z: float, angles: dict[str, float],
                      extensions: dict[str, float] | None = None) -> np.ndarray:
@@ -131,28 +152,35 @@ class PlanarKinematics:
         return q
 
     def frames(self, q: np.ndarray, qd: np.ndarray | None = None) -> dict[str, tuple]:
-        """Per segment: (origin x, z, angle, origin vx, vz, angular rate)."""
-        qd = np.zeros_like(q) if qd is None else qd
+        """Per segment: (origin x, z, angle, origin vx, vz, angular rate).  A 2D ``qd`` (one row per
+        joint) gives velocities that are rows too: see :meth:`velocity_jacobians`."""
+        q = q.tolist() if isinstance(q, np.ndarray) else q
+        if qd is None:
+            qd = [0.0] * len(q)
+        elif np.ndim(qd) == 1:
+            qd = qd.tolist() if isinstance(qd, np.ndarray) else qd
         out = {}
-        for seg in self.params.segments:
-            if seg.parent is None:
-                k = self._column["root_pitch"]
-                out[seg.name] = (q[0], q[1], seg.angle + q[k], qd[0], qd[1], qd[k])
+        for name, parent, prismatic, k, at, lateral, angle, parent_zero in self._chain:
+            if parent is None:
+                out[name] = (q[0], q[1], angle + q[k], qd[0], qd[1], qd[k])
                 continue
-            px, pz, pa, pvx, pvz, pw = out[seg.parent]
-            at, lateral = self.params.attach_point(seg), seg.lateral
-            k = self._column[seg.joint]
+            px, pz, pa, pvx, pvz, pw = out[parent]
             c, s = math.cos(pa), math.sin(pa)
             rx, rz = at * c + lateral * s, at * s - lateral * c  # along the parent's axis, then to its right
             x, z = px + rx, pz + rz
             vx, vz = pvx - pw * rz, pvz + pw * rx
-            if seg.kind == "prismatic":  # slides along the parent's axis
-                out[seg.name] = (x + q[k] * c, z + q[k] * s, pa,
-                                 vx + qd[k] * c - q[k] * pw * s, vz + qd[k] * s + q[k] * pw * c, pw)
+            if prismatic:  # slides along the parent's axis
+                out[name] = (x + q[k] * c, z + q[k] * s, pa,
+                             vx + qd[k] * c - q[k] * pw * s, vz + qd[k] * s + q[k] * pw * c, pw)
             else:
-                parent_zero = self.params.segment(seg.parent).angle
-                out[seg.name] = (x, z, pa + seg.angle - parent_zero + q[k], vx, vz, pw + qd[k])
+                out[name] = (x, z, pa + angle - parent_zero + q[k], vx, vz, pw + qd[k])
         return out
+
+    def velocity_jacobians(self, q: np.ndarray) -> dict[str, tuple]:
+        """:meth:`frames` with every velocity entry a row over the joint rates: entry ``j`` is what
+        ``frames(q, e_j)`` gives for the unit rate ``e_j``, so :meth:`point` on them gives a point's
+        velocity Jacobian."""
+        return self.frames(q, self._identity)
 
     def absolute_angles(self, q: np.ndarray) -> dict[str, float]:
         """Thesis absolute angle of every link with length, by name."""
@@ -176,19 +204,31 @@ class PlanarKinematics:
             velocity += seg.mass * np.array([vx, vz])
         return position / self.total_mass, velocity / self.total_mass
 
+    def _com_poses(self, q: np.ndarray) -> list[tuple[float, float, float]]:
+        """(x, z, angle) of every segment's centre of mass (``params.segments`` order): :meth:`frames`'
+        positions alone, for :meth:`mass_matrix`'s differences."""
+        q = q.tolist()
+        poses, out = {}, []
+        for (name, parent, prismatic, k, at, lateral, angle, parent_zero), seg in zip(self._chain, self.params.segments):
+            if parent is None:
+                x, z, a = q[0], q[1], angle + q[k]
+            else:
+                px, pz, pa = poses[parent]
+                c, s = math.cos(pa), math.sin(pa)
+                x, z = px + (at * c + lateral * s), pz + (at * s - lateral * c)
+                x, z, a = (x + q[k] * c, z + q[k] * s, pa) if prismatic else (x, z, pa + angle - parent_zero + q[k])
+            poses[name] = (x, z, a)
+            out.append((*self.point({name: (x, z, a, 0.0, 0.0, 0.0)}, name, seg.com)[:2], a))
+        return out
+
     def mass_matrix(self, q: np.ndarray, step: float = 1e-6) -> np.ndarray:
         """Joint-space mass matrix sum(m Jc'Jc + Ic Jw'Jw) by central differences."""
         n = len(q)
         jacobians = []
         for e in np.eye(n):
-            plus, minus = self.frames(q + step * e), self.frames(q - step * e)
-            column = []
-            for seg in self.params.segments:
-                xp, zp, _, _ = self.point(plus, seg.name, seg.com)
-                xm, zm, _, _ = self.point(minus, seg.name, seg.com)
-                column.append(((xp - xm) / (2 * step), (zp - zm) / (2 * step),
-                               (plus[seg.name][2] - minus[seg.name][2]) / (2 * step)))
-            jacobians.append(column)
+            plus, minus = self._com_poses(q + step * e), self._com_poses(q - step * e)
+            jacobians.append([((xp - xm) / (2 * step), (zp - zm) / (2 * step), (ap - am) / (2 * step))
+                              for (xp, zp, ap), (xm, zm, am) in zip(plus, minus)])
         M = np.zeros((n, n))
         for k, seg in enumerate(self.params.segments):
             J = np.array([jacobians[i][k] for i in range(n)]).T  # rows: x, z, angle
@@ -218,11 +258,10 @@ class PlanarKinematics:
         """
         n = len(q)
         com, _ = self.center_of_mass(q, np.zeros(n))
+        frames = self.velocity_jacobians(q)
         row = np.zeros(n)
-        for j, unit in enumerate(np.eye(n)):
-            frames = self.frames(q, unit)
-            for seg in self.params.segments:
-                x, z, vx, vz = self.point(frames, seg.name, seg.com)
-                row[j] += seg.inertia * frames[seg.name][5] + seg.mass * ((x - com[0]) * vz - (z - com[1]) * vx)
+        for seg in self.params.segments:
+            x, z, vx, vz = self.point(frames, seg.name, seg.com)
+            row += seg.inertia * frames[seg.name][5] + seg.mass * ((x - com[0]) * vz - (z - com[1]) * vx)
         return row
 

@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 from bipeds.checks import checked_mapping
 
@@ -160,11 +161,15 @@ class BodyParameters:
         """Leg prefixes of a biped (``("left", "right")``); empty for a monoped."""
         return tuple(side for side in SIDES if any(s.side == side for s in self.segments))
 
+    @cached_property
+    def _segments_by_name(self) -> dict[str, Segment]:
+        return {s.name: s for s in self.segments}
+
     def segment(self, name: str) -> Segment:
-        for s in self.segments:
-            if s.name == name:
-                return s
-        raise KeyError(f"{self.key} has no segment {name!r}")
+        try:
+            return self._segments_by_name[name]
+        except KeyError:
+            raise KeyError(f"{self.key} has no segment {name!r}") from None
 
     @property
     def total_mass(self) -> float:
