@@ -142,6 +142,8 @@ class Hopping:
         return {**super().measure(reading, state, time), "stray": self._stray}
 
     def succeeded(self, balanced_time: float) -> bool:
+        if self._fell:
+            return False
         if self.stopping(self._time):
             return balanced_time >= posture.SETTLE_TIME - 1e-9
         if self._in_place_since is not None:

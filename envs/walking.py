@@ -115,6 +115,7 @@ class Walk(Task):
         self._x_startup = None
         self._commanded = 0.0  # integral of the command since STARTUP_TIME
         self._arrival = None  # (mean speed, mean command) once the distance is covered: what success is judged by
+        self._fell = False  # a fall voids the walk, in an episode that falls do not end (terminate_when_fallen)
 
     def reward_terms(self, state, reading, action):
         effort = math.sqrt(float(action @ action) / len(action))
@@ -130,6 +131,7 @@ class Walk(Task):
         self.gait.update(time, dt, reading.pad_contact, reading.pad_positions)
 
     def measure(self, reading, state, time):
+        self._fell = self._fell or (state is not None and state.fall_reason is not None)
         dt = time - self._time
         self._time = time
         self._track(reading, time, dt)
@@ -151,7 +153,7 @@ class Walk(Task):
                 "speed_error": speed - commanded, **self.gait.metrics()}
 
     def succeeded(self, balanced_time: float) -> bool:
-        if self._arrival is None:
+        if self._arrival is None or self._fell:
             return False
         speed, commanded = self._arrival
         return abs(speed - commanded) <= SPEED_TOLERANCE * commanded

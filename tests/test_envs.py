@@ -426,3 +426,32 @@ def test_every_id_is_bit_exact_across_processes():
     assert child.returncode == 0, child.stderr[-2000:]
     theirs = json.loads(child.stdout.strip().splitlines()[-1])
     assert _trajectory_digests(IDS) == theirs
+
+
+@pytest.mark.parametrize("body, task", [("b2d-5link", "walk"), ("m2d-2link", "walk")])
+def test_a_walk_that_falls_after_arriving_does_not_succeed_when_falls_do_not_end_it(body, task):
+    """With terminate_when_fallen=False the episode goes on past a fall; the walk's success asks for no
+    fall, so a fall after the distance was covered takes it back (it used to stay True)."""
+    from bipeds.baselines import reference_policy
+
+    env = bipeds.make(body, task, scenario="still", terminate_when_fallen=False)
+    try:
+        obs, info = env.reset(seed=0)
+        policy = reference_policy(env)
+        for _ in range(1440):
+            obs, _, _, _, info = env.step(policy.predict(obs)[0])
+            if info["is_success"]:
+                break
+        assert info["is_success"], "the reference should cover the walk's distance"
+        base = env.unwrapped
+        q = base._reading.q.copy()
+        q[base.body.joint_names.index("root_z")] = 0.3  # the body lying on the ground
+        q[base.body.joint_names.index("root_pitch")] = 1.4
+        base.body.set_state(q, np.zeros_like(q))
+        _, _, terminated, _, info = env.step(np.zeros(env.action_space.shape))
+        assert not terminated and not info["is_success"]
+        for _ in range(60):
+            _, _, _, _, info = env.step(np.zeros(env.action_space.shape))
+            assert not info["is_success"]
+    finally:
+        env.close()
