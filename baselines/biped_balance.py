@@ -55,10 +55,10 @@ class ObservationLayout:
 def _mean(values: np.ndarray, columns: list[int]) -> float:
     """The mean of one or two entries of ``values``, as numpy's ``mean`` rounds it, without its overhead
     (the controller takes a dozen every step)."""
-    if len(columns) == 1:
-        return float(values[columns[0]])
+    if len(columns) == 1:  # numpy's sum starts from 0.0: -0.0 averages to 0.0
+        return (0.0 + float(values[columns[0]])) / 1.0
     first, second = columns
-    return (float(values[first]) + float(values[second])) / 2.0
+    return (0.0 + float(values[first]) + float(values[second])) / 2.0
 
 
 class DoubleSupportReference:

@@ -123,9 +123,12 @@ def merged_infos(infos: list[dict]) -> dict:
 
 
 def _uniform(infos: list[dict]) -> bool:
-    """Whether every env's info has the same keys with values of one type (arrays of one shape): the
-    usual step, whose merged form is every key's values stacked."""
+    """Whether every env's info has the same keys with values of one type (arrays of one shape, not 0-d):
+    the usual step, whose merged form is every key's values stacked.  A key starting with ``_`` is not:
+    merged_infos' mask of another key may overwrite it."""
     first = infos[0]
+    if any(key.startswith("_") or (isinstance(value, np.ndarray) and value.ndim == 0) for key, value in first.items()):
+        return False
     for info in infos[1:]:
         if info.keys() != first.keys():
             return False
@@ -153,8 +156,14 @@ def _split(merged: dict, n: int) -> list[dict]:
 
 def shard_infos(infos: list[dict]):
     """What a process sends of its envs' infos: ``("merged", merged_infos(infos), n)`` for a uniform
-    group (cheaper to send: a few arrays), else ``("each", infos, n)``."""
-    return ("merged", merged_infos(infos), len(infos)) if _uniform(infos) else ("each", infos, len(infos))
+    group (cheaper to send: a few arrays), else (or where the group's own types cannot hold its values,
+    which the whole batch's first env may type otherwise) ``("each", infos, n)``."""
+    if _uniform(infos):
+        try:
+            return "merged", merged_infos(infos), len(infos)
+        except (OverflowError, TypeError, ValueError):
+            pass
+    return "each", infos, len(infos)
 
 
 def _same_layout(a: dict, b: dict) -> bool:

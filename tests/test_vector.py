@@ -126,7 +126,9 @@ def test_infos_merged_per_process_join_as_one_merge_of_them_all():
              [{}, {"r": "fall", "d": {"a": np.float32(1.0)}}, {"v": np.ones(2)}],
              [{"x": 1.5, "d": {"a": 1}}, {"x": 2.5, "d": {"a": 2}}, {"x": 0.5, "d": {"a": 3}}],
              [{"b": True, "s": "a"}, {"b": False, "s": "b"}, {"b": np.True_, "s": "c"}],
-             [{"b": np.True_}, {"b": True}, {"b": True}], [{"v": np.ones(2)}, {"v": np.zeros(2)}, {"v": np.ones(2)}])
+             [{"b": np.True_}, {"b": True}, {"b": True}], [{"v": np.ones(2)}, {"v": np.zeros(2)}, {"v": np.ones(2)}],
+             [{"a": 1.0, "_a": 5.0}, {"a": 2.0, "_a": 6.0}, {"z": 1}], [{"s": np.array("ab")}, {"s": np.array("cd")}, {}],
+             [{"x": 1.5}, {"x": 10**20}, {"x": 10**20}])
     for infos in cases:
         expected = merged_infos(infos)
         for sizes in ([1, 2], [2, 1], [1, 1, 1], [3]):

@@ -111,6 +111,7 @@ class PlanarKinematics:
         self._column = {name: k for k, name in enumerate(self.joint_names)}
         self.total_mass = params.total_mass
         self._identity = np.eye(len(self.joint_names))
+        self._identity.setflags(write=False)  # velocity_jacobians hands out views of its rows
         # per segment, parents first: (name, parent, prismatic, joint column, attach point, lateral offset,
         # zero-pose angle, parent's zero-pose angle); frames() runs every control step
         self._chain = tuple(
