@@ -34,9 +34,12 @@ bipeds/M2D3Link-Balance-v0: {total_timesteps: 1200000}  # still rising at 600k (
 bipeds/M2D4Link-Drop-v0: {total_timesteps: 600000}
 bipeds/M2D4Link-Balance-v0: {total_timesteps: 600000}
 # the bipeds stand with a few N m at the hips: exploration std 0.06 of the
-# 115-135 N m hip limit (7-8 N m) instead of 0.22 (25-30 N m) lets them keep their feet
+# 115-135 N m hip limit (7-8 N m) instead of 0.22 (25-30 N m) lets them keep their feet, standing and landing
 bipeds/B2D5Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
+bipeds/B2D5Link-Drop-v0: {total_timesteps: 600000, log_std_init: -2.8}
+bipeds/B2D7Link-Drop-v0: {total_timesteps: 600000, log_std_init: -2.8}
+bipeds/B2D3Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 # the walkers learn their gait between 300k and 1M steps
 bipeds/B2D5Link-Walk-v0: {total_timesteps: 1200000}
 bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}
