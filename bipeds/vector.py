@@ -10,9 +10,7 @@ slower than ``SyncVectorEnv`` here (``benchmarks/vector_rate.py``).  A worker po
 
 Results are those of ``SyncVectorEnv`` with the same seeds, entry for entry: each env steps in
 whichever process holds it, with Gymnasium's next-step autoreset, and the infos are merged in env
-order the way ``SyncVectorEnv`` merges them.  Each process merges its own envs' infos before they
-cross a pipe (:func:`shard_infos`): a few stacked arrays pickle in half the time of a dict per env,
-and the main process merges its shard while the workers send theirs.
+order the way ``SyncVectorEnv`` merges them.
 """
 
 from __future__ import annotations
@@ -122,71 +120,6 @@ def merged_infos(infos: list[dict]) -> dict:
     return merged
 
 
-def _uniform(infos: list[dict]) -> bool:
-    """Whether every env's info has the same keys with values of one type (arrays of one shape, not 0-d):
-    the usual step, whose merged form is every key's values stacked.  A key starting with ``_`` is not:
-    merged_infos' mask of another key may overwrite it."""
-    first = infos[0]
-    if any(key.startswith("_") or (isinstance(value, np.ndarray) and value.ndim == 0) for key, value in first.items()):
-        return False
-    for info in infos[1:]:
-        if info.keys() != first.keys():
-            return False
-        for key, value in info.items():
-            if type(value) is not type(first[key]) or (isinstance(value, dict) and not _uniform([first[key], value])):
-                return False
-            if isinstance(value, np.ndarray) and (value.shape != first[key].shape or value.dtype != first[key].dtype):
-                return False
-    return True
-
-
-def _entry(values: np.ndarray, i: int):
-    """Entry ``i`` of a merged key: a numpy scalar or array, which merges to the type its value had, but
-    a Python bool for a bool column (only a Python bool makes one: a numpy bool makes an object column)."""
-    return bool(values[i]) if values.dtype == bool and values.ndim == 1 else values[i]
-
-
-def _split(merged: dict, n: int) -> list[dict]:
-    """The per-env infos of a uniform group's :func:`merged_infos`."""
-    keys = list(merged)[0::2]  # merged_infos puts each key's mask right after it
-    columns = {key: _split(merged[key], n) if isinstance(merged[key], dict) else merged[key] for key in keys}
-    return [{key: column[i] if isinstance(column, list) else _entry(column, i) for key, column in columns.items()}
-            for i in range(n)]
-
-
-def shard_infos(infos: list[dict]):
-    """What a process sends of its envs' infos: ``("merged", merged_infos(infos), n)`` for a uniform
-    group (cheaper to send: a few arrays), else (or where the group's own types cannot hold its values,
-    which the whole batch's first env may type otherwise) ``("each", infos, n)``."""
-    if _uniform(infos):
-        try:
-            return "merged", merged_infos(infos), len(infos)
-        except (OverflowError, TypeError, ValueError):
-            pass
-    return "each", infos, len(infos)
-
-
-def _same_layout(a: dict, b: dict) -> bool:
-    if a.keys() != b.keys():
-        return False
-    return all(_same_layout(a[k], b[k]) if isinstance(a[k], dict) else
-               isinstance(b[k], np.ndarray) and a[k].dtype == b[k].dtype and a[k].shape[1:] == b[k].shape[1:]
-               for k in a)
-
-
-def _stacked(parts: list[dict]) -> dict:
-    return {key: _stacked([part[key] for part in parts]) if isinstance(parts[0][key], dict)
-            else np.concatenate([part[key] for part in parts]) for key in parts[0]}
-
-
-def joined_infos(groups: list[tuple]) -> dict:
-    """The :func:`merged_infos` of every env's info from the :func:`shard_infos` of consecutive groups of
-    them: stacked when every group is uniform with the same layout, else merged env by env."""
-    if all(kind == "merged" for kind, _, _ in groups) and all(_same_layout(groups[0][1], g[1]) for g in groups[1:]):
-        return _stacked([merged for _, merged, _ in groups])
-    return merged_infos([info for kind, data, n in groups for info in (data if kind == "each" else _split(data, n))])
-
-
 def _wait(connection) -> None:
     """Poll ``connection`` for up to ``POLL_SECONDS``, then block on it."""
     deadline = time.perf_counter() + POLL_SECONDS
@@ -220,8 +153,8 @@ def _serve(connection, inherited, env_id: str, count: int, kwargs: dict) -> None
             connection.send(("closed", None))
             return
         try:
-            *arrays, infos = shard.reset(*data) if command == "reset" else shard.step(data)
-            connection.send(("ok", (*arrays, shard_infos(infos))))
+            result = shard.reset(*data) if command == "reset" else shard.step(data)
+            connection.send(("ok", result))
         except Exception:  # noqa: BLE001 - reported to the main process, which raises it
             connection.send(("error", traceback.format_exc()))
 
@@ -272,24 +205,17 @@ class PollingVectorEnv(VectorEnv):
             raise ValueError("options['reset_mask'] is not taken by this vector env: it resets each env on the "
                              "step after the env ends (Gymnasium's next-step autoreset); reset() resets them all")
         self._send("reset", [([seeds[i] for i in shard], options) for shard in self.shards[1:]])
-        parts = self._gather(lambda: self._with_infos_merged(self._main.reset([seeds[i] for i in self.shards[0]],
-                                                                               options)))
-        return np.concatenate([p[0] for p in parts]), joined_infos([p[1] for p in parts])
+        parts = self._gather(lambda: self._main.reset([seeds[i] for i in self.shards[0]], options))
+        return np.concatenate([p[0] for p in parts]), merged_infos([info for p in parts for info in p[1]])
 
     def step(self, actions):
         actions = np.asarray(actions)
         if actions.shape != self.action_space.shape:
             raise ValueError(f"actions must have shape {self.action_space.shape}, got {actions.shape}")
         self._send("step", [actions[shard.start:shard.stop] for shard in self.shards[1:]])
-        parts = self._gather(lambda: self._with_infos_merged(self._main.step(actions[: len(self.shards[0])])))
-        return (*(np.concatenate([p[k] for p in parts]) for k in range(4)), joined_infos([p[4] for p in parts]))
-
-    @staticmethod
-    def _with_infos_merged(result: tuple) -> tuple:
-        """The main shard's result with its infos as a worker sends them (:func:`shard_infos`), merged
-        before the workers' answers are read."""
-        *arrays, infos = result
-        return (*arrays, shard_infos(infos))
+        parts = self._gather(lambda: self._main.step(actions[: len(self.shards[0])]))
+        return (*(np.concatenate([p[k] for p in parts]) for k in range(4)),
+                merged_infos([info for p in parts for info in p[4]]))
 
     def close_extras(self, **kwargs):
         for connection in self._connections:

@@ -115,24 +115,3 @@ def test_infos_of_mixed_types_merge_as_sync_merges_them():
         for i, info in enumerate(infos):
             expected = Batch()._add_info(expected, info, i)
         assert_same_infos(merged_infos(infos), expected)
-
-
-def test_infos_merged_per_process_join_as_one_merge_of_them_all():
-    """Each process sends its envs' infos merged when they are uniform; joined, they are merged_infos of
-    every env's info (keys, order, types, masks), however the envs fall into processes."""
-    from bipeds.vector import joined_infos, merged_infos, shard_infos
-
-    cases = ([{"x": 1.5}, {"x": 0}, {"x": 0.5}], [{"x": 3}, {"x": True}, {"x": 2.7}],
-             [{}, {"r": "fall", "d": {"a": np.float32(1.0)}}, {"v": np.ones(2)}],
-             [{"x": 1.5, "d": {"a": 1}}, {"x": 2.5, "d": {"a": 2}}, {"x": 0.5, "d": {"a": 3}}],
-             [{"b": True, "s": "a"}, {"b": False, "s": "b"}, {"b": np.True_, "s": "c"}],
-             [{"b": np.True_}, {"b": True}, {"b": True}], [{"v": np.ones(2)}, {"v": np.zeros(2)}, {"v": np.ones(2)}],
-             [{"a": 1.0, "_a": 5.0}, {"a": 2.0, "_a": 6.0}, {"z": 1}], [{"s": np.array("ab")}, {"s": np.array("cd")}, {}],
-             [{"x": 1.5}, {"x": 10**20}, {"x": 10**20}])
-    for infos in cases:
-        expected = merged_infos(infos)
-        for sizes in ([1, 2], [2, 1], [1, 1, 1], [3]):
-            bounds = np.cumsum([0, *sizes])
-            joined = joined_infos([shard_infos(infos[a:b]) for a, b in zip(bounds[:-1], bounds[1:])])
-            assert list(joined) == list(expected)
-            assert_same_infos(joined, expected)
