@@ -118,9 +118,8 @@ def test_tree_kinematics_is_pybullets_in_3d_and_the_planar_kinematics_projected(
 
 @pytest.mark.parametrize("body", ["m2d-2link", "b2d-3link", "b2d-7link"])
 def test_velocity_jacobians_are_the_frames_of_each_unit_rate_to_the_bit(body):
-    """The one-pass Jacobians (computed torque's pad rows, the angular momentum row) and the mass matrix's
-    position-only poses are the per-column computations they replace, bit for bit: the reference
-    trajectories do not move."""
+    """The one-pass Jacobians (computed torque's pad rows, the angular momentum row) are the per-column
+    computations they replace, bit for bit: the reference trajectories do not move."""
     base = bipeds.make(body, "balance").unwrapped
     try:
         kin = PlanarKinematics(base.params, base.body.joint_names)
@@ -134,9 +133,6 @@ def test_velocity_jacobians_are_the_frames_of_each_unit_rate_to_the_bit(body):
                 for name, entry in single.items():
                     assert entry[:3] == rows[name][:3]
                     assert tuple(float(r[j]) for r in rows[name][3:]) == tuple(float(v) for v in entry[3:])
-            frames = kin.frames(q)
-            assert kin._com_poses(q) == [(*kin.point(frames, s.name, s.com)[:2], frames[s.name][2])
-                                         for s in base.params.segments]
     finally:
         base.close()
 

@@ -205,31 +205,19 @@ class PlanarKinematics:
             velocity += seg.mass * np.array([vx, vz])
         return position / self.total_mass, velocity / self.total_mass
 
-    def _com_poses(self, q: np.ndarray) -> list[tuple[float, float, float]]:
-        """(x, z, angle) of every segment's centre of mass (``params.segments`` order): :meth:`frames`'
-        positions alone, for :meth:`mass_matrix`'s differences."""
-        q = q.tolist()
-        poses, out = {}, []
-        for (name, parent, prismatic, k, at, lateral, angle, parent_zero), seg in zip(self._chain, self.params.segments):
-            if parent is None:
-                x, z, a = q[0], q[1], angle + q[k]
-            else:
-                px, pz, pa = poses[parent]
-                c, s = math.cos(pa), math.sin(pa)
-                x, z = px + (at * c + lateral * s), pz + (at * s - lateral * c)
-                x, z, a = (x + q[k] * c, z + q[k] * s, pa) if prismatic else (x, z, pa + angle - parent_zero + q[k])
-            poses[name] = (x, z, a)
-            out.append((*self.point({name: (x, z, a, 0.0, 0.0, 0.0)}, name, seg.com)[:2], a))
-        return out
-
     def mass_matrix(self, q: np.ndarray, step: float = 1e-6) -> np.ndarray:
         """Joint-space mass matrix sum(m Jc'Jc + Ic Jw'Jw) by central differences."""
         n = len(q)
         jacobians = []
         for e in np.eye(n):
-            plus, minus = self._com_poses(q + step * e), self._com_poses(q - step * e)
-            jacobians.append([((xp - xm) / (2 * step), (zp - zm) / (2 * step), (ap - am) / (2 * step))
-                              for (xp, zp, ap), (xm, zm, am) in zip(plus, minus)])
+            plus, minus = self.frames(q + step * e), self.frames(q - step * e)
+            column = []
+            for seg in self.params.segments:
+                xp, zp, _, _ = self.point(plus, seg.name, seg.com)
+                xm, zm, _, _ = self.point(minus, seg.name, seg.com)
+                column.append(((xp - xm) / (2 * step), (zp - zm) / (2 * step),
+                               (plus[seg.name][2] - minus[seg.name][2]) / (2 * step)))
+            jacobians.append(column)
         M = np.zeros((n, n))
         for k, seg in enumerate(self.params.segments):
             J = np.array([jacobians[i][k] for i in range(n)]).T  # rows: x, z, angle
