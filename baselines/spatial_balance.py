@@ -48,6 +48,11 @@ TORQUE_SMOOTHING = 0.5  # weight of each new torque against the last one sent (t
 # touchdown far from the stance its full torques flung the light leg, whose foot carried no load yet
 BALANCE_TORQUE_CAP = 4.0
 AIRBORNE_TIME = 0.15  # s without pad contact before the body counts as airborne again (as the planar monopeds)
+# s over which a touchdown hands the joints from the flight servo to the LQR, linearly.  The pinned model reads
+# the landing's vertical speed as joint rates: its full torques at the impact bounced the body off its pads,
+# and the waist and frontal hips chattered at the control rate until it fell (0.3 m drops with 0.02 rad of pose
+# noise, seeds 0-5: b3d-8link and b3d-10link 0 -> 6 of 6; random drops, seeds 0-19: b3d-8link 0 -> 5)
+LANDING_BLEND = 0.1
 
 
 def controllable_subspace(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -140,6 +145,7 @@ class SpatialReference:
         self.dt = dt
         self._sent = None  # per environment, the torques last sent (NaN at an episode's start or in flight)
         self._airborne = None  # per environment, control steps since a pad last touched
+        self._grounded = None  # per environment, control steps on the ground since the last flight
 
     def closed_loop_poles(self) -> dict[str, np.ndarray]:
         """Each controlled plane's closed-loop poles, as continuous equivalents ln(z) / dt."""
@@ -159,6 +165,7 @@ class SpatialReference:
         """Forget the contact and torque history kept between ``predict`` calls."""
         self._sent = None
         self._airborne = None
+        self._grounded = None
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
@@ -205,9 +212,11 @@ class SpatialReference:
         if self._sent is None or len(self._sent) != batch:
             self._sent = np.full((batch, len(self.torque_joint_names)), np.nan)
             self._airborne = np.full(batch, self._airborne_steps)  # airborne from the first step on
+            self._grounded = np.zeros(batch, dtype=int)
         if episode_start is not None:
             starting = np.asarray(episode_start, dtype=bool).reshape(-1)
             self._sent[starting], self._airborne[starting] = np.nan, self._airborne_steps
+            self._grounded[starting] = 0
 
     def airborne(self, row: int) -> bool:
         """Whether environment ``row`` was in flight at its last :meth:`torques`."""
@@ -219,7 +228,11 @@ class SpatialReference:
         self._airborne[row] = 0 if contact.any() else self._airborne[row] + 1
         sent = self._sent[row]
         if self._airborne[row] < self._airborne_steps:
+            self._grounded[row] += 1
+            landed = min(1.0, self._grounded[row] * self.dt / LANDING_BLEND)
             torques = self.balance_torques(q, qd)
+            if landed < 1.0:
+                torques = landed * torques + (1.0 - landed) * self._flight_torques(q, qd)
             if not np.isnan(sent).any():
                 torques = TORQUE_SMOOTHING * torques + (1.0 - TORQUE_SMOOTHING) * sent
             sent[:] = torques
@@ -229,4 +242,9 @@ class SpatialReference:
                 torques[rocking] = self.flight.torques(q, qd)[rocking]
             return torques
         sent[:] = np.nan
+        self._grounded[row] = 0
+        return self._flight_torques(q, qd)
+
+    def _flight_torques(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The flight servo's torques on the joints it drives, none on the others."""
         return np.where(self._flight_joints, self.flight.torques(q, qd), 0.0)

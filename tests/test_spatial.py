@@ -177,6 +177,18 @@ def test_bipeds_with_frontal_hips_land_forward_drops(body):
     assert all(outcomes)
 
 
+@pytest.mark.parametrize("body", ["B3D8Link", "B3D10Link"])
+def test_pelvis_bipeds_land_a_vertical_drop(body):
+    """The touchdown hands the joints from the flight servo to the LQR over LANDING_BLEND: the LQR's full
+    torques at the impact bounced these bodies off their pads and they fell, every seed."""
+    env = gym.make(f"bipeds/{body}-Drop-v0", vx_range=(0.0, 0.0), vy_range=(0.0, 0.0), vz_range=(0.0, 0.0),
+                   drop_height=(0.3, 0.3), reset_noise_scale=0.02)
+    policy = reference_policy(env)
+    outcomes = [run_episode(env, policy, seed)[0].is_success for seed in range(3)]
+    env.close()
+    assert all(outcomes)
+
+
 def test_the_legs_reach_the_ground_without_running_away_in_flight():
     """In flight the planar twin's plane keeps the heading the body left the ground with: turned with the
     torso, which yaws in reaction to the legs' swing, it moved the landing goals and the joints ran away
