@@ -26,6 +26,14 @@ PRINTED_5LINK = np.array([
     [94.28, 48.83, 65.48, 28.54, 110.13, 34.14, -13.52, -3.92, -4.20, -1.06],
     [-57.80, -26.08, -33.06, -13.58, -32.96, -13.84, 12.59, 4.10, 3.19, 1.03],
     [-15.55, -7.31, -10.16, -4.08, -10.82, -4.25, -1.29, -0.46, 6.17, 2.19]])
+# 6.2.3, one foot (R = diag(20, 1, 1, 1, 1), no Q printed): rows stance hip, stance knee, stance ankle
+# (the opposite torque sign), free hip, free knee; columns as the 5-link's
+PRINTED_7LINK = np.array([
+    [50.85, 29.25, 63.34, 21.17, 61.14, 21.15, -7.62, -2.93, -2.20, -0.79],
+    [19.59, 12.55, 14.20, 8.69, 51.68, 13.06, -4.56, -1.95, -1.40, -0.58],
+    [23.89, 11.67, 16.57, 6.44, 19.38, 6.92, -2.87, -0.65, -0.89, -0.16],
+    [-39.55, -17.23, -20.59, -8.76, -18.82, -8.72, 10.48, 3.62, 2.51, 0.91],
+    [-9.27, -4.27, -5.87, -2.41, -5.95, -2.48, -2.04, -0.62, 5.93, 2.15]])
 # 6.2.1, one foot: rows stance hip, free hip; columns body, stance leg, free leg
 PRINTED_3LINK = np.array([[142.2384, 74.2949, 262.3081, 93.6629, -26.2542, -7.3949],
                           [-42.8502, -17.7686, -33.3468, -15.9976, 15.1722, 3.7510]])
@@ -45,8 +53,25 @@ def test_one_foot_gains_of_the_5link_match_the_printed_ones():
     assert np.median(relative) < 0.06 and relative.max() < 0.30
 
 
+def test_one_foot_gains_of_the_7link_match_with_6_2_2s_weights_and_a_decoupled_free_foot():
+    """6.2.3 prints R but no Q: 6.2.2's Q reproduces its K on the model 4.2.2 describes, whose foot is
+    "partially decoupled" (a massless free foot here), the free leg hanging straight (6.2.3: the gains serve
+    "any non-touching position of the free leg").  With the 0.2 kg free foot the free-knee row is 41 % off."""
+    params = BODIES["b2d-7link"].with_changes(masses={"right_foot": 0.01})
+    K = thesis_order(balance_gains(params), ["torso", "left_thigh", "left_shank", "right_thigh", "right_shank"],
+                     ["left_hip", "left_knee", "left_ankle", "right_hip", "right_knee"])
+    K[2] *= -1.0
+    relative = np.abs(K - PRINTED_7LINK) / np.abs(PRINTED_7LINK)
+    assert np.median(relative) < 0.02 and relative.max() < 0.12
+
+
 def test_one_foot_gains_of_the_3link_match_with_two_1m_legs():
-    """6.2.1's printed K comes from two 1.0 m legs (Table 6.7 lists the stance leg at 1.2 m)."""
+    """6.2.1's printed K comes from two 1.0 m legs (Table 6.7 lists the stance leg at 1.2 m, which is 27 %
+    off median).  Its stance-hip row is then 4 % off, from the 0.05 kg extensions at the legs' ends that the
+    thesis' three-rod model of A.4 has not; its free-hip row is 12 % off median, and A.4's joint dampers
+    (rho = 0.1 N m s at the foot pin and both hips, the monopeds' value) bring that three-rod model within
+    1 % of both rows.  The text gives neither the 1.0 m stance leg nor those dampers for this body, so the
+    default keeps Table 6.7's legs."""
     params = body_parameters("b2d-3link", "balance").with_changes(lengths={"left_leg": 1.0})
     K = thesis_order(balance_gains(params), ["torso", "left_leg", "right_leg"], ["left_hip", "right_hip"])
     assert np.allclose(K[0], PRINTED_3LINK[0], rtol=0.06)

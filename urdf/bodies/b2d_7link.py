@@ -21,8 +21,9 @@ RECORD = BodyRecord(
     drop=InitialCondition("Table 6.12", 0.0, 1.0, 1.5, 2.0,
                           {"torso": 1.47, "left_thigh": -1.37, "left_shank": -1.77, "left_foot": -0.2,
                            "right_thigh": -1.37, "right_shank": -1.77, "right_foot": -0.2}),
-    # 6.2.3 one foot gives only R: R = diag(20, 1, 1, 1, 1) (the ankle's weight matches the printed K best);
-    # the thesis prints no Q for it, so 6.2.2's is used
+    # 6.2.3 one foot gives only R: R = diag(20, 1, 1, 1, 1), the 20 on the ankle (on the hip the gains are 85 %
+    # off); the thesis prints no Q for it, so 6.2.2's is used, and it reproduces the printed K within 1.1 %
+    # (median) on 4.2.2's model with a decoupled free foot (tests/test_bipeds.py)
     lqr_weights=LqrWeights("6.2.3 (R), 6.2.2 (Q)", FIVE_LINK_ORDER, FIVE_LINK_Q,
                            ("left_ankle", "left_hip", "left_knee", "right_hip", "right_knee"),
                            (20.0, 1.0, 1.0, 1.0, 1.0)),

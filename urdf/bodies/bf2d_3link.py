@@ -29,8 +29,11 @@ RECORD = BodyRecord(
     balance_case=BalanceCase("Table 6.14", {"left_leg": (0.05, 0.5), "torso": (0.0, -1.0), "right_leg": (-0.1, 0.0)}),
     # 6.2.4 one foot: Q = diag(50, 8, 2000, 5, 50, 5), R = diag(1, 0.5), on the states of the frontal
     # equations (4.107-4.109, A.5): stance leg, body, free leg, so the 2000 holds the body near its
-    # equilibrium as 6.2.4's text says.  (A.5's linear model in that order reproduces the printed K within
-    # 0.5 % for a fitted body geometry; with the 2000 on the stance leg no geometry comes within 30 %.)
+    # equilibrium as 6.2.4's text says.  These gains are 38 % off the printed K (median).  A.5's linear model
+    # in that order reproduces the print within 0.6 % (2.1 % max) only for a body the text does not give:
+    # its centre of mass 0.59 m above the hip line, 0.16 kg m^2 about it (a 1.1 m rod's; Table 6.13's 2.0 m
+    # body as a uniform rod has 0.67) and the free hip lowered by the 0.2 rad tilt, not raised; the hips'
+    # spacing barely matters.  With the 2000 on the stance leg no geometry comes within 30 %.
     lqr_weights=LqrWeights("6.2.4", ("left_leg", "torso", "right_leg"), (50.0, 8.0, 2000.0, 5.0, 50.0, 5.0),
                            ("left_hip", "right_hip"), (1.0, 0.5)),
 )
