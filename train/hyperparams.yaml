@@ -43,6 +43,11 @@ bipeds/B2D3Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 # the walkers learn their gait between 300k and 1M steps
 bipeds/B2D5Link-Walk-v0: {total_timesteps: 1200000}
 bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}
+# plain PPO on B2D5Link's incline stayed at 0 % success to 860k steps (return 100-380 of 1 440): it is
+# fine-tuned from the shipped B2D5Link-Walk agent instead (--resume train/agents/B2D5Link-Walk-v0/model.zip),
+# a curriculum from level ground to the 5 deg slope; these are its steps after the walk agent's
+bipeds/B2D5Link-Incline-v0: {total_timesteps: 400000}
+bipeds/B2D7Link-Incline-v0: {total_timesteps: 1200000}
 # the monopeds' hops (bipeds.envs.hopping) are hard exploration problems: a hop needs a timed thrust and a
 # foot placed ahead in flight before forward speed pays; the walkers' 1.2M steps
 bipeds/M2D2Link-Walk-v0: {total_timesteps: 1200000}
