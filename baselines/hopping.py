@@ -11,9 +11,12 @@ the foot (the pad, or the ankle of a foot with heel and toe pads):
   stroke through the compression, where the pad's compliance takes the
   landing, and extends at the liftoff speed of that apex after the deepest
   compression.  A jointed leg is a spring-damper along itself made by its
-  knee (tau = F dL/dknee, virtual work) whose rest length rises after the
-  deepest compression by what returns that energy; it crouches from
-  standing before the first hop;
+  knee (virtual work in the leg's length and angle: the knee gives
+  F dL/dknee, and its share of the hip's turn of the leg, so that the
+  attitude torque does not push along the leg too) whose rest length rises
+  after the deepest compression by what returns that energy; it crouches
+  from standing before the first hop, pulling a straight knee off its dead
+  point to the thesis' side;
 * **forward speed**: in flight the hip swings the leg so that the foot
   lands ``v T_s / 2 + K_v (v - v_d)`` ahead of the centre of mass (the
   neutral point of a stance of duration ``T_s``, the last one measured,
@@ -70,6 +73,8 @@ MAX_DRIFT = 0.5  # m of drift answered at most
 DRIFT_BAND = 0.2  # m/s: the speed error is integrated only while within this of the command
 MAX_LEG_ANGLE = 0.6  # rad from vertical the flight servo swings the virtual leg to, at most
 CROUCH_TOLERANCE = 0.02  # m and m/s: the crouch before the first hop ends this near its depth, this still
+KNEE_BEND = -1.0  # a straight knee crouches to negative angles, like the thesis' drop poses (Tables 6.4, 6.6)
+CROUCH_LEVER = 0.025  # of L: the crouch's least leg shortening per radian of knee (a 0.1 rad bend's)
 MIN_FLIGHT = 0.03  # s: a contact gap shorter than this is a bounce, not a flight
 
 
@@ -291,7 +296,6 @@ class HoppingReference:
                 stroke += speed * min(1.0, (hop.phase_time + self.dt) / THRUST_RAMP) * self.dt
                 return min(stroke, EXTENSION_RANGE[1])
             return stroke
-        knee = self._columns["knee"]
         if hop.phase == "start":  # crouch from standing: the body's weight, and a critically damped spring
             force = self.mass * GRAVITY + self.stiffness * (self._bottom_length() - length) - (
                 2.0 * self.omega * self.mass * rate)
@@ -300,10 +304,29 @@ class HoppingReference:
             force = self.stiffness * (hop.rest_length - length) - damping * rate
         if hop.phase == "thrust" and length >= self.liftoff_length:
             force = 0.0  # the thrust ends short of the straight knee
-        probe = q.copy()
-        probe[knee] += 1e-5
-        torques[self._rows["knee"]] = max(force, 0.0) * (self._leg_length(probe) - length) / 1e-5
+        (angle_by_hip, _), (angle_by_knee, length_by_knee) = self._polar_jacobian(q, ("hip", "knee"))
+        hip = self._rows["hip"]
+        torques[hip] = float(np.clip(torques[hip], -self.limits[hip], self.limits[hip]))
+        # virtual work in the leg's (length, angle): the hip's torque is a turn of the leg about the hip, and
+        # the knee gives its share of that turn too, or the attitude torque would also push along the leg
+        turn = torques[hip] / angle_by_hip
+        if hop.phase == "start" and KNEE_BEND * length_by_knee > -CROUCH_LEVER * self.leg:
+            # the crouch pulls a straight knee off its dead point, to the side it bends to
+            length_by_knee = -KNEE_BEND * CROUCH_LEVER * self.leg
+        else:
+            force = max(force, 0.0)
+        torques[self._rows["knee"]] = force * length_by_knee + turn * angle_by_knee
         return 0.0
+
+    def _polar_jacobian(self, q, joints) -> list[tuple[float, float]]:
+        """The virtual leg's (angle, length) rates per unit rate of each of ``joints``, the body held."""
+        rates = []
+        for joint in joints:
+            probe = np.zeros(len(q))
+            probe[self._columns[joint]] = 1.0
+            _, rate_l, _, rate_a, _ = self._virtual_leg(self.kin.frames(q, probe), q, probe)
+            rates.append((rate_a, rate_l))
+        return rates
 
     def _flight_leg(self, q, leg: tuple, angle_goal: float, torques) -> None:
         """In flight the virtual leg is servoed to ``angle_goal`` and (a jointed one) to its touchdown
@@ -317,13 +340,7 @@ class HoppingReference:
         if self.extension is None:
             wanted.append(omega**2 * (self.touchdown_length - length) - 2.0 * omega * length_rate)
             joints.append("knee")
-        columns = [self._columns[j] for j in joints]
-        jacobian = np.empty((len(joints), len(joints)))
-        for k, column in enumerate(columns):
-            probe = np.zeros(len(q))
-            probe[column] = 1.0
-            _, rate_l, _, rate_a, _ = self._virtual_leg(self.kin.frames(q, probe), q, probe)
-            jacobian[:, k] = (rate_a, rate_l)[: len(joints)]
+        jacobian = np.array(self._polar_jacobian(q, joints)).T[: len(joints)]
         accelerations = np.linalg.solve(jacobian, wanted)
         inverse = np.linalg.inv(self.kin.mass_matrix(q))
         rows = [self._columns[j] for j in self.torque_joint_names]

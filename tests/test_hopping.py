@@ -142,3 +142,30 @@ def test_each_environment_of_a_batch_lands_on_its_own_state():
     assert batch_policy._hops[1].phase == "landing"
     for env in (*envs, alone):
         env.close()
+
+
+@pytest.mark.parametrize("body", ["m2d-3link", "m2d-4link"])
+def test_a_jointed_leg_hops_from_a_straight_knee(body):
+    """The ``still`` start stands on an exactly straight knee, the leg length's dead point: the crouch must
+    bend it, where a spring along the leg alone cannot (m2d-3link stood there for 5.7 s, then fell)."""
+    info, infos = hop(body, scenario="still")
+    assert "termination_reason" not in info and info["is_success"]
+    assert infos[120]["hop_count"] >= 1  # the first hop comes within a second
+
+
+def test_the_attitude_torque_does_not_push_along_the_leg():
+    """In stance the knee takes its share of the hip's turn of the virtual leg: the joint torques amount to
+    the spring's force along the leg (none here) and a pure turn about the hip."""
+    from bipeds.baselines.hopping import HopState
+
+    policy = reference_policy(bipeds.envs.make("m2d-3link", "walk"))
+    q = np.zeros(policy.n)
+    q[policy._columns["root_z"]], q[policy._columns["hip"]], q[policy._columns["knee"]] = 0.9, 0.4, -0.8
+    leg = policy._virtual_leg(policy.kin.frames(q, np.zeros(policy.n)), q, np.zeros(policy.n))
+    hop_state = HopState(phase="thrust", rest_length=leg[0])  # the spring at rest: no force along the leg
+    torques = np.array([20.0, 0.0])  # the attitude PD's hip torque
+    policy._stance_leg(q, hop_state, leg, torques)
+    jacobian = np.array(policy._polar_jacobian(q, ("hip", "knee"))).T  # rows (angle, length), columns joints
+    turn, along = np.linalg.solve(jacobian.T, torques)
+    assert turn * jacobian[0, 0] == pytest.approx(20.0)
+    assert abs(along) < 1e-9 * abs(turn)
