@@ -60,6 +60,24 @@ def test_cli_run_writes_plots_and_gif(tmp_path):
     assert np.all([p.stat().st_size > 1000 for p in tmp_path.iterdir()])
 
 
+def test_the_gif_plays_at_the_frames_rate(tmp_path):
+    """Each frame shows for 1 / fps (imageio's mimsave took the duration in ms and wrote none), and the
+    frames keep their colours on the GIF's one palette."""
+    from PIL import Image
+
+    from bipeds.train.plots import gif
+
+    rng = np.random.default_rng(0)
+    colours = rng.integers(0, 256, (4, 3))
+    frames = [np.tile(colours[k % 4], (12, 16, 1)).astype(np.uint8) for k in range(9)]
+    frames[4][:6] = colours[1]  # a frame of two colours
+    with Image.open(gif(frames, tmp_path / "a.gif", fps=20.0)) as image:
+        assert image.n_frames == 9 and image.info["duration"] == 50 and image.info["loop"] == 0
+        for k in range(9):
+            image.seek(k)
+            assert np.array_equal(np.asarray(image.convert("RGB")), frames[k])
+
+
 def test_cli_evaluates_a_shipped_agent(tmp_path):
     from bipeds.train.agents import shipped_ids
 

@@ -8,9 +8,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import imageio.v2 as imageio  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from PIL import Image  # noqa: E402
 
 from bipeds.urdf.parameters import GRAVITY  # noqa: E402
 
@@ -129,9 +129,16 @@ def image_strip(frames, times, path: Path, count: int = 6, span: float = 0.4) ->
     return Path(path)
 
 
+PALETTE_SAMPLES = 8  # frames, evenly spaced, whose colours make the GIF's one palette
+
+
 def gif(frames, path: Path, fps: float) -> Path:
-    """An animated GIF of the frames."""
-    imageio.mimsave(path, frames, duration=1.0 / fps, loop=0)
+    """An animated GIF of the frames, all on one palette of the colours of ``PALETTE_SAMPLES`` of them (a
+    palette per frame costs three times as long to write, for frames of a few flat colours)."""
+    picks = np.linspace(0, len(frames) - 1, min(PALETTE_SAMPLES, len(frames))).round().astype(int)
+    palette = Image.fromarray(np.concatenate([frames[k] for k in picks])).quantize(256)
+    images = [Image.fromarray(frame).quantize(palette=palette, dither=Image.Dither.NONE) for frame in frames]
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000.0 / fps), loop=0)
     return Path(path)
 
 
