@@ -53,3 +53,7 @@ bipeds/B2D7Link-Incline-v0: {total_timesteps: 1200000}
 bipeds/M2D2Link-Walk-v0: {total_timesteps: 1200000}
 bipeds/M2D3Link-Walk-v0: {total_timesteps: 1200000}
 bipeds/M2D4Link-Walk-v0: {total_timesteps: 1200000}
+# the 2-link monoped's hops up the slope and the stairs are fine-tuned from its shipped walk agent (--resume
+# train/agents/M2D2Link-Walk-v0/model.zip), as B2D5Link's incline: these are their steps after the walk agent's
+bipeds/M2D2Link-Incline-v1: {total_timesteps: 400000}
+bipeds/M2D2Link-Stairs-v0: {total_timesteps: 400000}
