@@ -319,14 +319,10 @@ class HoppingReference:
         return 0.0
 
     def _polar_jacobian(self, q, joints) -> list[tuple[float, float]]:
-        """The virtual leg's (angle, length) rates per unit rate of each of ``joints``, the body held."""
-        rates = []
-        for joint in joints:
-            probe = np.zeros(len(q))
-            probe[self._columns[joint]] = 1.0
-            _, rate_l, _, rate_a, _ = self._virtual_leg(self.kin.frames(q, probe), q, probe)
-            rates.append((rate_a, rate_l))
-        return rates
+        """The virtual leg's (angle, length) rates per unit rate of each of ``joints``, the body held: the
+        leg's figures on the frames of every unit rate at once (``velocity_jacobians``)."""
+        _, length_rows, _, angle_rows, _ = self._virtual_leg(self.kin.velocity_jacobians(q), q, np.eye(len(q)))
+        return [(angle_rows[self._columns[joint]], length_rows[self._columns[joint]]) for joint in joints]
 
     def _flight_leg(self, q, leg: tuple, angle_goal: float, torques) -> None:
         """In flight the virtual leg is servoed to ``angle_goal`` and (a jointed one) to its touchdown
