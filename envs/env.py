@@ -23,7 +23,8 @@ from bipeds.envs.terrain import Terrain
 from bipeds.urdf.actuators import speed_envelope
 from bipeds.urdf.bodies import body_parameters
 from bipeds.urdf.generate import body_urdf, urdf_path
-from bipeds.urdf.parameters import EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS
+from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
+                                    pad_torsion_lever)
 from bipeds.urdf.physics import Body
 from bipeds.urdf.rotations import yaw_of
 
@@ -184,8 +185,13 @@ class BipedEnv(gym.Env):
         for link in [-1, *self.body.link_index.values()]:  # no drag: PyBullet's default damps every link
             client.changeDynamics(self.body.id, link, lateralFriction=1.0, restitution=0.0,
                                   linearDamping=0.0, angularDamping=0.0)
+        # a spatial body's pads resist turning about the ground normal, as a contact patch does (PyBullet's
+        # spinning friction, which combines as this lever times the ground's friction coefficient)
+        load = self.body.total_mass * GRAVITY / len(self.body.pad_links)
+        torsion = pad_torsion_lever(load) if self.body.floating else 0.0
         for link in self.body.pad_links:
-            client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING)
+            client.changeDynamics(self.body.id, link, contactStiffness=PAD_STIFFNESS, contactDamping=PAD_DAMPING,
+                                  spinningFriction=torsion)
         for joint in self.body.movable:
             client.changeDynamics(self.body.id, joint, maxJointVelocity=MAX_JOINT_VELOCITY)
         self.contact_model = contact_model

@@ -11,6 +11,7 @@ from bipeds.baselines import reference_policy
 from bipeds.envs.posture import outside_support, tilt
 from bipeds.train.evaluate import run_episode
 from bipeds.urdf.bodies import RECORDS
+from bipeds.urdf.parameters import pad_torsion_lever
 from bipeds.urdf.pinned import PinnedBody, pinned_model
 
 SPATIAL = ["M3D2Link", "M3D3Link", "M3D4Link", "B3D3Link", "B3D3Link10DOF", "B3D5Link", "B3D7Link", "B3D8Link",
@@ -51,6 +52,28 @@ def test_a_push_goes_the_way_push_direction_deg_says(direction, axis, sign):
         _, _, _, _, info = env.step(np.zeros(env.action_space.shape))
     velocity = info["com_velocity"]
     assert sign * velocity[axis] > 0.3 and abs(velocity[1 - axis]) < 0.1 * abs(velocity[axis])
+    env.close()
+
+
+def test_a_point_foot_resists_turning_about_the_ground_normal():
+    """m3d-2link's body turns about its own axis with 0.013 kg m^2: on a point contact a small torque spun it
+    freely; its pad's torsional friction (pad_torsion_lever) slows that."""
+    env = gym.make("bipeds/M3D2Link-Balance-v0", scenario="still")
+    base = env.unwrapped
+    client, body = base._client, base.body.id
+    lever = pad_torsion_lever(base.body.total_mass * 9.81)
+    assert [client.getDynamicsInfo(body, link)[7] for link in base.body.pad_links] == pytest.approx([lever])
+    rates = {}
+    for lever in (0.0, lever):
+        env.reset(seed=0)
+        for link in base.body.pad_links:
+            client.changeDynamics(body, link, spinningFriction=lever)
+        for _ in range(120):  # 0.5 s of a 0.05 N m turning torque
+            client.applyExternalTorque(body, -1, [0.0, 0.0, 0.05], client.WORLD_FRAME)
+            client.stepSimulation()
+        rates[lever] = client.getBaseVelocity(body)[1][2]
+    free, held = rates.values()
+    assert 0.0 < held < 0.95 * free
     env.close()
 
 
@@ -219,10 +242,9 @@ def test_b3d_3link_balances_the_symmetric_drop_of_table_6_22():
     assert metrics.is_success
 
 
-@pytest.mark.xfail(strict=True, reason="known limit: from Table 6.23's twist the lower foot lands 0.13 m before "
-                   "the other at 2.9 m/s; the impact pitches the body forward at 3 rad/s and the planar twin's "
-                   "virtual-leg LQR lets it jackknife over the hips (issue 20)")
 def test_b3d_3link_balances_the_twisted_drop_of_table_6_23():
+    """The lower foot lands 0.13 m before the other; on point contacts, without the pads' torsional
+    friction, the body turned about it and fell at 0.58 s."""
     env = gym.make("bipeds/B3D3Link-Drop-v0", scenario="twisted")
     metrics, _ = run_episode(env, reference_policy(env), seed=0)
     env.close()

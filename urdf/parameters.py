@@ -264,3 +264,10 @@ def foot_pads(side: str, foot_length: float) -> tuple[Pad, ...]:
 FOOT_HEEL = 0.1  # m, ankle-to-heel distance along the foot (chosen)
 FOOT_DROP = 0.04  # m, how far the sole lies below the ankle (chosen)
 HIP_HALF_WIDTH = 0.1  # m, each hip from the pelvis centre (Fig 4.16's hip spacing is not tabled)
+
+
+def pad_torsion_lever(load: float) -> float:
+    """The lever (m) of a pad's torsional friction about the ground normal under ``load`` N: the pad
+    sinks ``load / PAD_STIFFNESS`` and touches on a Hertz patch of radius ``a = sqrt(PAD_RADIUS x
+    sink)``, whose friction holds at most ``(3 pi / 16) a`` times the tangential friction force."""
+    return 3.0 * math.pi / 16.0 * math.sqrt(PAD_RADIUS * max(load, 0.0) / PAD_STIFFNESS)
