@@ -17,6 +17,7 @@ import numpy as np
 
 from bipeds.baselines.landing import touchdown_angle
 from bipeds.baselines.lqr import balance_gains
+from bipeds.baselines.servo import settling_accelerations
 from bipeds.urdf.bodies import RECORDS
 from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import GRAVITY, BodyParameters
@@ -175,13 +176,10 @@ class MonopedReference:
 
     def _settling_torques(self, q, errors: np.ndarray, rates: np.ndarray, frequency: float) -> np.ndarray:
         """Torques that bring the joints to rest on their goals, critically damped at ``frequency`` in
-        sampled time: each joint's desired acceleration puts both poles of a double integrator, held over
-        the control period dt, at z = exp(-frequency dt) (the continuous design rings where frequency dt
-        nears 0.5), and the free body's inverse mass matrix turns them into torques, so that the joints do
-        not throw each other past their goals."""
-        dt = self.dt
-        pole = math.exp(-frequency * dt)
-        accelerations = (1.0 - pole) ** 2 / dt**2 * errors - (1.0 - pole) * (3.0 + pole) / (2.0 * dt) * rates
+        sampled time (:func:`~bipeds.baselines.servo.settling_accelerations`); the free body's inverse mass
+        matrix turns the accelerations into torques, so that the joints do not throw each other past their
+        goals."""
+        accelerations = settling_accelerations(errors, rates, frequency, self.dt)
         columns = self._torque_columns
         return np.linalg.solve(np.linalg.inv(self.kin.mass_matrix(q))[np.ix_(columns, columns)], accelerations)
 

@@ -11,6 +11,8 @@ link swings free (1 / (M^-1)_jj of the free body's mass matrix).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bipeds.urdf.kinematics import PlanarKinematics
@@ -28,3 +30,12 @@ def joint_inertias(kin: PlanarKinematics, pose: np.ndarray) -> dict[str, float]:
 def capped_gains(kp: float, kd: float, inertia: float, dt: float) -> tuple[float, float]:
     """(kp, kd) capped for stability at control period ``dt`` (see module docstring)."""
     return min(kp, STIFFNESS_CAP * inertia / dt**2), min(kd, DAMPING_CAP * inertia / dt)
+
+
+def settling_accelerations(errors: np.ndarray, rates: np.ndarray, frequency: float, dt: float) -> np.ndarray:
+    """Joint accelerations that bring the joints to rest on their goals (``errors`` from them, at
+    ``rates``), critically damped at ``frequency`` in sampled time: both poles of a double integrator,
+    held over the control period ``dt``, at z = exp(-frequency dt) (the continuous design rings where
+    frequency dt nears 0.5)."""
+    pole = math.exp(-frequency * dt)
+    return (1.0 - pole) ** 2 / dt**2 * errors - (1.0 - pole) * (3.0 + pole) / (2.0 * dt) * rates

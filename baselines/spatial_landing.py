@@ -11,7 +11,12 @@ body link's tilt in the plane, and the feet are held level by their ankles.  The
 servos are PD loops whose gains come from the inertia each joint drives in the free
 body (``1 / (M^-1)_jj``, PyBullet's mass matrix), at ``FLIGHT_FREQUENCY`` and
 ``FLIGHT_DAMPING``, capped for stability at the control period
-(:mod:`bipeds.baselines.servo`).
+(:mod:`bipeds.baselines.servo`).  A flight too short for them to settle in (under
+``SETTLE / FLIGHT_FREQUENCY``) brings the joints to rest on their goals by the touchdown
+instead, as the planar monopeds' servos do (:mod:`bipeds.baselines.monoped`): landing
+still swinging sideways, the foot's friction flung the spatial monopeds (drops at 0.3 m/s
+sideways, seeds 0-9: m3d-2link 1 -> 7, m3d-3link 2 -> 9; random drops, seeds 0-19, all
+ten bodies 52 -> 60 of 200).
 """
 
 from __future__ import annotations
@@ -21,8 +26,10 @@ import math
 import numpy as np
 
 from bipeds.baselines.landing import touchdown_angle
-from bipeds.baselines.servo import DAMPING_CAP, STIFFNESS_CAP
+from bipeds.baselines.monoped import MAX_FLIGHT_FREQUENCY, SETTLE
+from bipeds.baselines.servo import DAMPING_CAP, STIFFNESS_CAP, settling_accelerations
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
+from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.pinned import PinnedBody
 from bipeds.urdf.rotations import quaternion_matrix
 
@@ -36,10 +43,12 @@ class FlightServo:
 
     def __init__(self, body: PinnedBody, q0: np.ndarray, torque_joint_names, dt: float):
         self.body = body
+        self.dt = dt
         self.torque_joint_names = tuple(torque_joint_names)
         spec = {j.name: j for j in body.model.joints}
         names = body.joint_names
         self._column = {name: FREE_BASE_POSITIONS + names.index(name) for name in self.torque_joint_names}
+        self._velocity_columns = [FREE_BASE_VELOCITIES + names.index(name) for name in self.torque_joint_names]
         frames = body.frames(q0)
         child = {link.joint.name: link for link in body.model.links if link.joint is not None}
         # each actuated joint's world axis upright: +-y turns in the sagittal plane, +-x in the frontal one
@@ -107,7 +116,24 @@ class FlightServo:
         angles = np.array([q[self._column[n]] for n in self.torque_joint_names])
         rates = np.array([qd[FREE_BASE_VELOCITIES + self._column[n] - FREE_BASE_POSITIONS]
                           for n in self.torque_joint_names])
+        remaining = self.time_to_touchdown(q, qd)
+        if remaining * FLIGHT_FREQUENCY < SETTLE:  # too short a flight for the servos to settle in
+            return self._settling_torques(q, goals - angles, rates,
+                                          min(SETTLE / max(remaining, 1e-3), MAX_FLIGHT_FREQUENCY))
         return self._kp * (goals - angles) - self._kd * rates
+
+    def time_to_touchdown(self, q: np.ndarray, qd: np.ndarray) -> float:
+        """Seconds until the lowest pad, falling with the centre of mass's vertical velocity, meets z = 0."""
+        fall = max(float(self.body.pads(q)[:, 2].min()), 0.0)
+        vz = float(self._com_velocity(q, qd)[2])
+        return (vz + math.sqrt(vz * vz + 2 * GRAVITY * fall)) / GRAVITY
+
+    def _settling_torques(self, q, errors, rates, frequency: float) -> np.ndarray:
+        """Torques that bring the joints to rest on their goals, critically damped at ``frequency`` in
+        sampled time, decoupled through the free body's inverse mass matrix (as the planar monopeds')."""
+        accelerations = settling_accelerations(errors, rates, frequency, self.dt)
+        columns = np.ix_(self._velocity_columns, self._velocity_columns)
+        return np.linalg.solve(np.linalg.inv(self.body.dynamics.mass_matrix(q))[columns], accelerations)
 
     def _com_velocity(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """The centre of mass's world velocity, by differencing the kinematics along the rates."""

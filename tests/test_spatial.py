@@ -200,6 +200,17 @@ def test_bipeds_with_frontal_hips_land_forward_drops(body):
     assert all(outcomes)
 
 
+@pytest.mark.parametrize("body", ["M3D2Link", "M3D3Link"])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_point_footed_monopeds_land_a_sideways_drop(body, seed):
+    """A short flight (0.1-0.3 s) lands the foot at rest on its 5.6.2 point across the body: still swinging
+    sideways, its friction flung the body (both seeds fell or blew up)."""
+    env = gym.make(f"bipeds/{body}-Drop-v0", vx_range=(0.0, 0.0), vy_range=(0.3, 0.3), reset_noise_scale=0.0)
+    metrics, _ = run_episode(env, reference_policy(env), seed=seed)
+    env.close()
+    assert metrics.is_success
+
+
 @pytest.mark.parametrize("body", ["B3D8Link", "B3D10Link"])
 def test_pelvis_bipeds_land_a_vertical_drop(body):
     """The touchdown hands the joints from the flight servo to the LQR over LANDING_BLEND: the LQR's full
