@@ -56,6 +56,17 @@ def test_resume_continues_from_a_checkpoint(run_dir, tmp_path):
     assert yaml.safe_load((resumed / "config.yaml").read_text())["resumed_from"] == str(checkpoint)
 
 
+def test_a_new_run_in_a_used_folder_starts_its_own_learning_curve(tmp_path):
+    """A second run into the same folder (same id and seed, not resumed) appended its evaluations to the first
+    run's curve, and the shipped agent carried both."""
+    def curve(run):  # every column but the wall time
+        return [row.split(",")[:1] + row.split(",")[2:] for row in (run / "learning_curve.csv").read_text().splitlines()]
+
+    first = curve(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides=SMOKE, progress=False))
+    again = curve(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides=SMOKE, progress=False))
+    assert len(first) >= 2 and again == first  # same seed, same run, recorded once
+
+
 def test_config_merges_default_and_rejects_unknown_keys():
     config = load_config("bipeds/M2D3Link-Drop-v0", overrides={"learning_rate": 1e-3})
     assert config["learning_rate"] == 1e-3 and config["n_envs"] == 2
