@@ -34,6 +34,15 @@ def stdout_to_stderr():
         yield
 
 
+def quiet_client(mode: int):
+    """A PyBullet client (``pybullet_utils.bullet_client.BulletClient``) in ``mode``, connected without
+    the ``argv[0]=`` line PyBullet's C code prints on stdout at every connection."""
+    from pybullet_utils import bullet_client
+
+    with open(os.devnull, "w") as null, _descriptor_to(1, null.fileno()):
+        return bullet_client.BulletClient(mode)
+
+
 def import_pybullet_quietly() -> None:
     """Import PyBullet with its build-time banner (printed by its C code on stderr) sent to /dev/null."""
     if "pybullet" not in sys.modules:

@@ -13,9 +13,9 @@ import gymnasium as gym
 import numpy as np
 import pybullet as p
 from gymnasium import spaces
-from pybullet_utils import bullet_client
 
 from bipeds.checks import checked_bool, checked_choice, checked_integer, checked_mapping, checked_number
+from bipeds.console import quiet_client
 from bipeds.envs import posture
 from bipeds.envs.contact import CONTACT_MODELS, SpatialThesisPads, ThesisPads
 from bipeds.envs.registry import task_class, task_variant
@@ -170,7 +170,7 @@ class BipedEnv(gym.Env):
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt)),
                          "render_modes": [m for m in self.metadata["render_modes"] if m != "human" or has_display()]}
 
-        self._client = bullet_client.BulletClient(p.GUI if render_mode == "human" else p.DIRECT)
+        self._client = quiet_client(p.GUI if render_mode == "human" else p.DIRECT)
         client = self._client
         client.setGravity(0.0, 0.0, -GRAVITY)
         # sorted contact pairs: the solver's order must not depend on the broadphase's history (a reset after

@@ -155,7 +155,8 @@ def test_json_on_stdout_is_all_stdout_carries():
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["policy"] == "reference" and [e["seed"] for e in data["episodes"]] == [0, 1]
-    assert "argv[0]=" in result.stderr and f"{ID} policy=reference: success" in result.stderr
+    assert f"{ID} policy=reference: success" in result.stderr
+    assert "argv[0]=" not in result.stdout + result.stderr  # PyBullet's connection line, silenced
 
 
 def read_terminal(fd: int) -> str:

@@ -455,3 +455,15 @@ def test_a_walk_that_falls_after_arriving_does_not_succeed_when_falls_do_not_end
             assert not info["is_success"]
     finally:
         env.close()
+
+
+def test_making_an_env_writes_nothing_on_stdout(capfd):
+    """PyBullet's C code prints ``argv[0]=`` on stdout at every connection: a user's piped output (or a
+    worker's) filled with it, one line per env and per dynamics model."""
+    from bipeds.baselines import reference_policy
+
+    env = gym.make("bipeds/B3D5Link-Balance-v0")
+    reference_policy(env)  # its dynamics model connects a client of its own
+    env.reset(seed=0)
+    env.close()
+    assert "argv" not in capfd.readouterr().out

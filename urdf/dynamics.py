@@ -25,8 +25,8 @@ import tempfile
 
 import numpy as np
 import pybullet as p
-from pybullet_utils import bullet_client
 
+from bipeds.console import quiet_client
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES, urdf_text
 from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.record import model_of
@@ -40,7 +40,7 @@ class BodyDynamics:
     def __init__(self, params):
         model = model_of(params)
         self.floating = model.mount == "floating"
-        self._client = bullet_client.BulletClient(p.DIRECT)  # disconnects itself when collected
+        self._client = quiet_client(p.DIRECT)  # disconnects itself when collected
         handle, path = tempfile.mkstemp(suffix=".urdf")
         try:
             with os.fdopen(handle, "w") as f:
