@@ -80,3 +80,18 @@ def test_the_comparison_in_two_workers_matches_one_and_names_the_ids_without_an_
     assert pages[0] == pages[1]
     assert "| `bipeds/M2D4Link-Balance-v0` | PPO |" in pages[0]
     assert "No agent is shipped yet for 53 of the 54 ids: `M2D2Link-Drop-v0`" in pages[0]
+
+
+def test_worker_pools_end_without_leaking_semaphores():
+    """Each evaluation's pool of workers was terminated with a tqdm lock held in every worker: the
+    comparison report ended on 46 resource_tracker warnings of leaked semaphores."""
+    import subprocess
+    import sys
+
+    script = ("from bipeds.baselines import reference_policy\n"
+              "from bipeds.train.evaluate import evaluate\n"
+              "for _ in range(3):\n"
+              "    evaluate('bipeds/M2D2Link-Balance-v0', reference_policy, [0, 1], progress=False, workers=2)\n")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "resource_tracker" not in run.stderr and "leaked" not in run.stderr

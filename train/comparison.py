@@ -18,15 +18,13 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import yaml  # noqa: E402
-from tqdm import tqdm  # noqa: E402
 
-from bipeds.baselines import reference_policy  # noqa: E402
 from bipeds.envs.registry import registered_ids  # noqa: E402
 from bipeds.train.agents import agent_dir, shipped_ids  # noqa: E402
-from bipeds.train.evaluate import evaluate, save  # noqa: E402
+from bipeds.train.evaluate import save  # noqa: E402
 from bipeds.train.plots import episode_media  # noqa: E402
 from bipeds.train.policies import policy_factory  # noqa: E402
-from bipeds.train.report import mean_std, result_cells  # noqa: E402
+from bipeds.train.report import evaluate_cells, mean_std, result_cells  # noqa: E402
 
 HELD_OUT_SEED = 1000  # first held-out seed: training used 0.., its evaluations 10000..
 
@@ -82,10 +80,13 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
     seeds = list(range(HELD_OUT_SEED, HELD_OUT_SEED + episodes))
     table, budget, sections = [], [], []
     agent_ids = shipped_ids()
-    for eid in tqdm(agent_ids, desc="PPO vs reference"):
+    # every agent's and its reference's episodes in one pool of workers (a pool per evaluation cost more
+    # in process starts than the episodes took)
+    cells = [cell for eid in agent_ids for cell in ((eid, seeds, {}), (eid, seeds, {}, "ppo"))]
+    results = evaluate_cells(cells, workers, "PPO vs reference", ray)
+    for k, eid in enumerate(agent_ids):
         stem = eid.split("/")[-1]
-        reference = evaluate(eid, reference_policy, seeds, progress=False, workers=workers, ray=ray)
-        ppo = evaluate(eid, policy_factory("ppo"), seeds, progress=False, workers=workers, ray=ray)
+        reference, ppo = results[2 * k], results[2 * k + 1]
         save(reference, out / "data" / f"{stem}-reference.json")
         save(ppo, out / "data" / f"{stem}-ppo.json")
         table += [_row(eid, "reference", reference), _row(eid, "PPO", ppo)]

@@ -178,7 +178,7 @@ def _episodes(job: tuple) -> list[dict]:
     try:
         policy = policy_factory(env)
         episodes = []
-        for seed in tqdm(seeds, desc=env_id, disable=not progress, leave=False):
+        for seed in tqdm(seeds, desc=env_id, leave=False) if progress else seeds:  # tqdm, even disabled, takes a lock
             metrics, _ = run_episode(env, policy, seed)
             row = asdict(metrics)
             row["return"] = row.pop("reward")

@@ -23,7 +23,10 @@ def run_jobs(function, jobs: list, workers: int = 1, ray: str | None = None, des
     if workers <= 1 or len(jobs) <= 1:
         return [function(job) for job in tqdm(jobs, **bar)]
     with multiprocessing.get_context("spawn").Pool(min(workers, len(jobs)), initializer=_quiet_worker) as pool:
-        return list(tqdm(pool.imap(function, jobs), **bar))
+        results = list(tqdm(pool.imap(function, jobs), **bar))
+        pool.close()  # the workers exit on their own, releasing what they hold (terminated, their
+        pool.join()   # semaphores were reported leaked at shutdown)
+        return results
 
 
 def _quiet_worker() -> None:
