@@ -40,6 +40,7 @@ bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D5Link-Drop-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D7Link-Drop-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D3Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
+bipeds/BF2D3Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 # the walkers learn their gait between 300k and 1M steps
 bipeds/B2D5Link-Walk-v0: {total_timesteps: 1200000}
 bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}
@@ -57,3 +58,7 @@ bipeds/M2D4Link-Walk-v0: {total_timesteps: 1200000}
 # train/agents/M2D2Link-Walk-v0/model.zip), as B2D5Link's incline: these are their steps after the walk agent's
 bipeds/M2D2Link-Incline-v1: {total_timesteps: 400000}
 bipeds/M2D2Link-Stairs-v0: {total_timesteps: 400000}
+# the jointed monopeds' hops up the slope and B2D5Link's stairs, fine-tuned from the shipped walk agents the same way
+bipeds/M2D3Link-Incline-v1: {total_timesteps: 400000}
+bipeds/M2D4Link-Incline-v1: {total_timesteps: 400000}
+bipeds/B2D5Link-Stairs-v0: {total_timesteps: 400000}
