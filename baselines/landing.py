@@ -53,3 +53,10 @@ def touchdown_angle(height: float, vx: float, vz: float, l_cg: float, g: float =
         if abs(step) < tolerance:
             break
     return theta
+
+
+def time_to_ground(fall: float, vertical_speed: float) -> float:
+    """Seconds until a point ``fall`` m above the ground (at least 0), moving up at ``vertical_speed`` m/s
+    on the centre of gravity's parabola, meets it."""
+    fall = max(fall, 0.0)
+    return (vertical_speed + math.sqrt(vertical_speed ** 2 + 2 * GRAVITY * fall)) / GRAVITY

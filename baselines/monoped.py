@@ -15,9 +15,9 @@ import math
 
 import numpy as np
 
-from bipeds.baselines.landing import touchdown_angle
+from bipeds.baselines.landing import time_to_ground, touchdown_angle
 from bipeds.baselines.lqr import balance_gains
-from bipeds.baselines.servo import settling_accelerations
+from bipeds.baselines.servo import MAX_FLIGHT_FREQUENCY, SETTLE, settling_accelerations
 from bipeds.urdf.bodies import RECORDS
 from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import GRAVITY, BodyParameters
@@ -25,16 +25,13 @@ from bipeds.urdf.parameters import GRAVITY, BodyParameters
 FLIGHT_FREQUENCY = 15.0  # rad/s, natural frequency of the flight-phase PD servos (in a long flight)
 FLIGHT_DAMPING = 0.8  # damping ratio of the flight-phase PD servos
 # A flight shorter than SETTLE / FLIGHT_FREQUENCY (0.8 s) is too short for those servos to settle in: the
-# joints are brought to rest on the touchdown pose by then, critically damped at SETTLE / (time to
-# touchdown), up to MAX_FLIGHT_FREQUENCY (frequency x dt = 0.5 at 120 Hz), in sampled time and decoupled
-# through the mass matrix (``_settling_torques``).  At 15 rad/s a drop of 0.15-0.25 s landed the foot still
+# joints are brought to rest on the touchdown pose by then (bipeds.baselines.servo), decoupled through the
+# mass matrix (``_settling_torques``).  At 15 rad/s a drop of 0.15-0.25 s landed the foot still
 # swinging at 0.6-1.2 m/s past the CG, and the ground's friction flung the body (random drops, seeds 0-39:
 # m2d-3link 23 -> 37, b2d-5link's virtual leg 18 -> 30); per-joint gains designed in continuous time then
 # overshot, landing m2d-3link's foot 2.5 cm past the placement point in a 0.17 s flight (seeds 0-39:
 # m2d-3link 37 -> 40, b2d-5link 36 -> 38; from 2 m/s sideways, 0.3 m up, m2d-3link and b2d-5link 0 -> 8 of
 # 8).  The monopeds' thesis drops (flights of 1.1 s) keep the long-flight servos
-SETTLE = 12.0
-MAX_FLIGHT_FREQUENCY = 60.0  # rad/s
 # the touchdown pose trades, in least squares: missing the 5.6.2 foot position
 # (per m), the body link's predicted tilt at touchdown (per rad) and knee bend (per rad)
 MISS_WEIGHT = 10.0
@@ -186,8 +183,7 @@ class MonopedReference:
     def time_to_touchdown(self, q: np.ndarray, qd: np.ndarray) -> float:
         """Seconds until the pin point, falling with the CG's vertical velocity, meets level ground at z = 0."""
         _, cg_velocity = self.kin.center_of_mass(q, qd)
-        fall = max(self.kin.point(self.kin.frames(q, qd), self.pin_link, self.pin_along)[1], 0.0)
-        return (cg_velocity[1] + math.sqrt(cg_velocity[1] ** 2 + 2 * GRAVITY * fall)) / GRAVITY
+        return time_to_ground(self.kin.point(self.kin.frames(q, qd), self.pin_link, self.pin_along)[1], cg_velocity[1])
 
     def touchdown_pose(self, q: np.ndarray, qd: np.ndarray, t_touchdown: float) -> np.ndarray:
         """Joint vector to land in: hip (and knee) angles that put the foot

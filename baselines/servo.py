@@ -19,6 +19,11 @@ from bipeds.urdf.kinematics import PlanarKinematics
 
 DAMPING_CAP = 0.5
 STIFFNESS_CAP = 0.25
+# a flight shorter than SETTLE / (the flight servos' frequency) is too short for them to settle in: the
+# joints are brought to rest on their goals by the touchdown instead (settling_accelerations), critically
+# damped at SETTLE / (time to touchdown), up to MAX_FLIGHT_FREQUENCY (frequency x dt = 0.5 at 120 Hz)
+SETTLE = 12.0
+MAX_FLIGHT_FREQUENCY = 60.0  # rad/s
 
 
 def joint_inertias(kin: PlanarKinematics, pose: np.ndarray) -> dict[str, float]:

@@ -13,7 +13,7 @@ body (``1 / (M^-1)_jj``, PyBullet's mass matrix), at ``FLIGHT_FREQUENCY`` and
 ``FLIGHT_DAMPING``, capped for stability at the control period
 (:mod:`bipeds.baselines.servo`).  A flight too short for them to settle in (under
 ``SETTLE / FLIGHT_FREQUENCY``) brings the joints to rest on their goals by the touchdown
-instead, as the planar monopeds' servos do (:mod:`bipeds.baselines.monoped`): landing
+instead, as the planar monopeds' servos do (:mod:`bipeds.baselines.servo`): landing
 still swinging sideways, the foot's friction flung the spatial monopeds (drops at 0.3 m/s
 sideways, seeds 0-9: m3d-2link 1 -> 7, m3d-3link 2 -> 9; random drops, seeds 0-19, all
 ten bodies 52 -> 60 of 200).
@@ -25,11 +25,9 @@ import math
 
 import numpy as np
 
-from bipeds.baselines.landing import touchdown_angle
-from bipeds.baselines.monoped import MAX_FLIGHT_FREQUENCY, SETTLE
-from bipeds.baselines.servo import DAMPING_CAP, STIFFNESS_CAP, settling_accelerations
+from bipeds.baselines.landing import time_to_ground, touchdown_angle
+from bipeds.baselines.servo import DAMPING_CAP, MAX_FLIGHT_FREQUENCY, SETTLE, STIFFNESS_CAP, settling_accelerations
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
-from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.pinned import PinnedBody
 from bipeds.urdf.rotations import quaternion_matrix
 
@@ -77,12 +75,11 @@ class FlightServo:
             self._kd.append(kd)
         self._kp, self._kd = np.array(self._kp), np.array(self._kd)
 
-    def goals(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    def goals(self, q: np.ndarray, velocity: np.ndarray) -> np.ndarray:
         """The joint goals (``torque_joint_names`` order) that land the feet's centre on the 5.6.2 point,
-        each foot under its own hip across the body."""
+        each foot under its own hip across the body; ``velocity``: the centre of mass's."""
         frames = self.body.frames(q)
         com = self.body.kinematics.center_of_mass(frames)
-        velocity = self._com_velocity(q, qd)
         height = max(float(com[2]), 1e-3)  # above level ground at z = 0
         horizontal = float(np.hypot(velocity[0], velocity[1]))
         theta = touchdown_angle(max(height, self.l_cg * 1.001), horizontal, float(velocity[2]), self.l_cg)
@@ -112,21 +109,16 @@ class FlightServo:
         return goals
 
     def torques(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        goals = self.goals(q, qd)
+        velocity = self._com_velocity(q, qd)
+        goals = self.goals(q, velocity)
         angles = np.array([q[self._column[n]] for n in self.torque_joint_names])
         rates = np.array([qd[FREE_BASE_VELOCITIES + self._column[n] - FREE_BASE_POSITIONS]
                           for n in self.torque_joint_names])
-        remaining = self.time_to_touchdown(q, qd)
+        remaining = time_to_ground(float(self.body.pads(q)[:, 2].min()), float(velocity[2]))
         if remaining * FLIGHT_FREQUENCY < SETTLE:  # too short a flight for the servos to settle in
             return self._settling_torques(q, goals - angles, rates,
                                           min(SETTLE / max(remaining, 1e-3), MAX_FLIGHT_FREQUENCY))
         return self._kp * (goals - angles) - self._kd * rates
-
-    def time_to_touchdown(self, q: np.ndarray, qd: np.ndarray) -> float:
-        """Seconds until the lowest pad, falling with the centre of mass's vertical velocity, meets z = 0."""
-        fall = max(float(self.body.pads(q)[:, 2].min()), 0.0)
-        vz = float(self._com_velocity(q, qd)[2])
-        return (vz + math.sqrt(vz * vz + 2 * GRAVITY * fall)) / GRAVITY
 
     def _settling_torques(self, q, errors, rates, frequency: float) -> np.ndarray:
         """Torques that bring the joints to rest on their goals, critically damped at ``frequency`` in

@@ -60,7 +60,8 @@ def test_a_new_run_in_a_used_folder_starts_its_own_learning_curve(tmp_path):
     """A second run into the same folder (same id and seed, not resumed) appended its evaluations to the first
     run's curve, and the shipped agent carried both."""
     def curve(run):  # every column but the wall time
-        return [row.split(",")[:1] + row.split(",")[2:] for row in (run / "learning_curve.csv").read_text().splitlines()]
+        rows = (run / "learning_curve.csv").read_text().splitlines()
+        return [row.split(",")[:1] + row.split(",")[2:] for row in rows]
 
     first = curve(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides=SMOKE, progress=False))
     again = curve(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides=SMOKE, progress=False))
