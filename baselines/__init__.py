@@ -18,7 +18,8 @@ def reference_policy(env):
     if base.body.floating and record(base.params.key).sagittal_twin:
         from bipeds.baselines.sagittal_twin import SagittalTwinReference
 
-        design, make = "the planar twin's sagittal controller (6.4.1)", SagittalTwinReference.for_env
+        design, make = ("the planar twin's sagittal controller (6.4.1), walking with the frontal stepping of "
+                        "5.10-5.11"), SagittalTwinReference.for_env
     elif base.body.floating:
         from bipeds.baselines.spatial_balance import SpatialReference
 

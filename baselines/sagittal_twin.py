@@ -19,6 +19,10 @@ independently (5.11).  Here:
   b3d-3link has no frontal joint: nothing controls its frontal plane, so a twist
   whose projected centre of mass stays between the feet settles on the ground and
   a larger one falls (6.4.1).
+* **Walking**: the twin's walking state machine (:mod:`bipeds.baselines.walking`, its
+  first double support a standing start of ``START_SHIFT_TIME``) in the sagittal
+  plane, and the frontal stepping of :mod:`bipeds.baselines.spatial_walking` on the
+  frontal hips, told by the state machine which leg stands and which swings.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ import numpy as np
 from bipeds.baselines.biped_balance import DoubleSupportReference
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.spatial_balance import SpatialReference
+from bipeds.baselines.spatial_walking import START_SHIFT_TIME, FrontalStepping
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.rotations import quaternion_matrix, unturn, yaw_of
@@ -60,8 +65,14 @@ class SagittalTwinReference:
         driven = [j for j in model.body_joints if j.torque_driven]
         torque_names = tuple(j.name for j in driven)
         self._planar_limits = np.array([j.torque_limit for j in driven])
-        twin = DoubleSupportReference if planar.legs else MonopedReference
-        self.planar = twin(planar, names, torque_names, self._planar_limits, base.dt)
+        if base.task.walks:
+            from bipeds.baselines.walking import WalkingReference
+
+            self.planar = WalkingReference(planar, names, torque_names, self._planar_limits, base.dt,
+                                           base.task.command, base.terrain.stairs, start_time=START_SHIFT_TIME)
+        else:
+            twin = DoubleSupportReference if planar.legs else MonopedReference
+            self.planar = twin(planar, names, torque_names, self._planar_limits, base.dt)
         # a spatial joint turning about the planar pitch axis counts as the twin's joint, one about the
         # opposite axis with its sign reversed
         spec = {j.name: j for j in base.body.model.joints}
@@ -72,11 +83,14 @@ class SagittalTwinReference:
         self._base_com = np.asarray(base.body.model.links[0].inertial.com, float)
         self._rest = self.params.rest_rotation
         self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
-        self.frontal = None
-        if any(spec[n].role.startswith("frontal") for n in self.torque_joint_names):
+        self.frontal = self.stepping = None
+        frontal = any(spec[n].role.startswith("frontal") for n in self.torque_joint_names)
+        if frontal and base.task.walks:
+            self.stepping = FrontalStepping(self.params, self.torque_joint_names, base.dt)
+        elif frontal:
             self.frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
                                              self._limits, base.dt, frontal_only=True)
-        self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if self.frontal else "")
+        self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if frontal else "")
         self._headings = []  # per environment, the held flight heading (flight_headings)
 
     @classmethod
@@ -132,6 +146,11 @@ class SagittalTwinReference:
                 self._headings[k] = self.heading(obs)
         return list(self._headings)
 
+    @staticmethod
+    def _starting(phase) -> float | None:
+        """How far a walk's weight shift has gone (0 .. 1) in its first double support, then ``None``."""
+        return phase.time / START_SHIFT_TIME if not phase.footholds else None
+
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
         batch = observation.reshape(-1, observation.shape[-1])
@@ -149,6 +168,11 @@ class SagittalTwinReference:
             torques[self._sagittal_rows] = signs * planar_actions[k, :n] * self._planar_limits
             if self.frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
                 torques += self.frontal.torques(obs, k)
+            if self.stepping is not None:
+                phase = self.planar.phase(k)
+                torques += self.stepping.torques(obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd],
+                                                 phase.stance, phase.lifted and not phase.double,
+                                                 starting=self._starting(phase))
             actions[k, : len(torques)] = np.clip(torques / self._limits, -1.0, 1.0)
             actions[k, len(torques):] = planar_actions[k, n:]
         return (actions if observation.ndim == 2 else actions[0]), state

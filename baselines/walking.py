@@ -81,7 +81,9 @@ from bipeds.urdf.bodies import record
 from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, LEG_ROLES, BodyParameters
 
-BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0}  # rad/s, critically damped
+# rad/s, critically damped; "standing": the centre of mass over the feet in a standing start, slow enough that the
+# centre of pressure it asks for stays inside the feet
+BANDWIDTH = {"body": 8.0, "swing": 15.0, "knee": 15.0, "foot": 15.0, "extension": 30.0, "standing": 3.0}
 DOUBLE_SUPPORT_TIME = 0.1  # s the legs share the load before the rear one lifts
 # m: above 0.5 m/s double support ends after this much commanded travel, shorter than DOUBLE_SUPPORT_TIME, as
 # human double support shortens with speed (b2d-5link at 1.0 m/s over 4 m: 4 -> 7 of 8 seeds)
@@ -195,8 +197,11 @@ class WalkingReference:
     """``predict(obs) -> (action, state)``: the walking state machine (module docstring)."""
 
     def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
-                 target_speed, stairs: Stairs | None = None):
+                 target_speed, stairs: Stairs | None = None, start_time: float | None = None):
+        """``start_time``: the first double support's length (s), when it differs from the others (a spatial
+        body shifts its weight onto its first stance foot then, :mod:`bipeds.baselines.spatial_walking`)."""
         self.params, self.dt = params, dt
+        self.start_time = start_time
         self.target_speed = target_speed  # callable time -> m/s (the task's command)
         # surface information (5.7.4): a flight of stairs' rise adds to the swing foot's lift, its mean slope
         # sets the lean, and going down it a stance knee follows its ramp (its drops come at edges no estimate
@@ -271,6 +276,10 @@ class WalkingReference:
             self._walks[k] = (self._time + self.dt, self._phase)
         return (actions if obs.ndim == 2 else actions[0]), state
 
+    def phase(self, row: int) -> Phase:
+        """Environment ``row``'s state machine (after its last ``predict``)."""
+        return self._walks[row][1]
+
     # -- the state machine ----------------------------------------------------------
     def _act(self, obs: np.ndarray) -> np.ndarray:
         q, qd, contact = self.layout.split(obs)
@@ -300,6 +309,16 @@ class WalkingReference:
         supporting = self.params.legs if rear_down else (phase.stance,)
         supports = [pad for side in supporting for pad, row in zip(self._pads[side], self._pad_rows[side])
                     if contact[row]]
+        if self.start_time is not None and phase.double and not phase.footholds:
+            # a standing start: the centre of mass held over the feet, both legs as long (the rear knee flexed as
+            # the stance one), the load shared as it falls
+            goals.append(self._standing_goal(q, qd, contact))
+            rear = self._legs[phase.swing]
+            if rear.knee is not None:
+                goals.append(self._joint_servo("knee", self.joint_names.index(rear.knee), q, qd,
+                                               (STANCE_KNEE, 0.0, 0.0)))
+            forces = self.solver.solve(q, qd, Demand(goals, supports))
+            return np.concatenate([self._torque_action(forces), strokes])
         ramp = max(1.0 - phase.time / double_time, 0.0) if phase.double else 0.0
         share = self.kin.total_mass * GRAVITY * ramp / len(self._pads[phase.swing])
         unloading = {k: share for k, pad in enumerate(supports) if pad in self._pads[phase.swing]}
@@ -309,8 +328,22 @@ class WalkingReference:
         forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
         return np.concatenate([self._torque_action(forces), strokes])
 
+    def _standing_goal(self, q, qd, contact):
+        """The centre of mass's horizontal acceleration that holds it over the middle of the pads on the
+        ground (critically damped at the body's bandwidth): a row over qdd and its value."""
+        cg, cg_velocity = self.kin.center_of_mass(q, qd)
+        row = np.array([(self.kin.center_of_mass(q + 1e-6 * e, qd)[0][0] - cg[0]) / 1e-6 for e in np.eye(self.n)])
+        frames = self.kin.frames(q, qd)
+        pads = [self.kin.point(frames, pad.parent, *self.params.pad_center(pad))[0]
+                for side in self.params.legs for pad, r in zip(self._pads[side], self._pad_rows[side]) if contact[r]]
+        middle = float(np.mean(pads)) if pads else float(cg[0])
+        return row, tracking("standing", (middle, 0.0, 0.0), float(cg[0]), float(cg_velocity[0]))
+
     def _double_support_time(self) -> float:
-        """DOUBLE_SUPPORT_TIME, or DOUBLE_SUPPORT_TRAVEL at the commanded speed where that is shorter."""
+        """DOUBLE_SUPPORT_TIME, or DOUBLE_SUPPORT_TRAVEL at the commanded speed where that is shorter; the
+        first one ``start_time`` where that is given."""
+        if self.start_time is not None and not self._phase.footholds:
+            return self.start_time
         return min(DOUBLE_SUPPORT_TIME, DOUBLE_SUPPORT_TRAVEL / self.target_speed(self._time))
 
     def _hold(self, q, qd) -> np.ndarray:

@@ -19,6 +19,7 @@ from bipeds.console import quiet_client
 from bipeds.envs import posture
 from bipeds.envs.contact import CONTACT_MODELS, SpatialThesisPads, ThesisPads
 from bipeds.envs.registry import task_class, task_variant
+from bipeds.envs.tasks import lateral_offset
 from bipeds.envs.terrain import Terrain
 from bipeds.urdf.actuators import speed_envelope
 from bipeds.urdf.bodies import body_parameters
@@ -119,7 +120,7 @@ class BipedEnv(gym.Env):
     ``com_velocity``, ``pad_positions`` and ``pad_forces`` are world 3-vectors
     (per pad), and ``body_rpy`` (the body link's roll, pitch and yaw from
     upright, rad), ``yaw`` and ``lateral_drift`` (m of centre-of-mass travel
-    along y since the reset) are added; it falls when its body link tilts past
+    since the reset to the left of the task's heading: along y, or across a walk's ``heading_deg``) are added; it falls when its body link tilts past
     ``FALL_ANGLE`` in any direction.
 
     **Contact** (``contact_model``): ``"pybullet"`` (default), PyBullet's own
@@ -416,7 +417,7 @@ class BipedEnv(gym.Env):
             roll, pitch, yaw = body_rpy(reading.body_rotation)
             info.update(com=reading.com_3d, com_velocity=reading.com_velocity_3d, pad_forces=reading.pad_forces_3d,
                         pad_positions=reading.pad_positions_3d, body_rpy=np.array([roll, pitch, yaw]), yaw=yaw,
-                        lateral_drift=float(reading.com_3d[1] - self._start_com[1]))
+                        lateral_drift=lateral_offset(reading.com_3d - self._start_com, self.task.heading))
         return info
 
 

@@ -26,18 +26,19 @@ class GaitTracker:
         self.reset()
 
     def reset(self) -> None:
-        self.touchdowns: list[tuple[float, str, float]] = []  # (time, leg, pad x)
+        self.touchdowns: list[tuple[float, str, float]] = []  # (time, leg, pad position along the walk)
         self._stance = [True] * len(self.legs)
         self._air_time = [0.0] * len(self.legs)
         self._time_since_first = 0.0
         self._stance_time = 0.0
         self._double_time = 0.0
 
-    def update(self, time: float, dt: float, pad_contact: np.ndarray, pad_positions: np.ndarray) -> None:
+    def update(self, time: float, dt: float, pad_contact: np.ndarray, pad_along: np.ndarray) -> None:
+        """One step: each pad's contact flag and its position (m) along the walk."""
         stance = [bool(pad_contact[rows].any()) for rows in self._rows]
         for k, (leg, rows) in enumerate(zip(self.legs, self._rows)):
             if stance[k] and not self._stance[k] and self._air_time[k] >= MIN_SWING:
-                self.touchdowns.append((time, leg, float(pad_positions[rows, 0].mean())))
+                self.touchdowns.append((time, leg, float(pad_along[rows].mean())))
             self._air_time[k] = 0.0 if stance[k] else self._air_time[k] + dt
         self._stance = stance
         if self.touchdowns:

@@ -72,6 +72,11 @@ def reward_terms(state: posture.Posture, action: np.ndarray) -> dict[str, float]
     }
 
 
+def lateral_offset(displacement: np.ndarray, heading: float) -> float:
+    """The horizontal component (m) of a world ``displacement`` to the left of ``heading`` (rad from +x)."""
+    return float(displacement[1] * math.cos(heading) - displacement[0] * math.sin(heading))
+
+
 class Task:
     """Base task; subclasses define ``scenarios`` and ``initial_state``.
 
@@ -90,6 +95,7 @@ class Task:
     default_slope_deg = 0.0
     reward_weights = REWARD_WEIGHTS
     body_goal = math.pi / 2  # rad, the body link's balanced angle (posture.assess): upright
+    heading = 0.0  # rad from +x toward +y: the direction a spatial body's task faces (info["lateral_drift"])
 
     @classmethod
     def named_scenarios(cls, body) -> tuple[str, ...]:

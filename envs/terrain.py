@@ -21,7 +21,8 @@ from bipeds.checks import checked_range
 
 MAX_SLOPE_DEG = 45.0
 MU_RANGE = (0.0, 5.0)
-HALF_LENGTH, HALF_WIDTH, HALF_DEPTH = 60.0, 4.0, 0.5
+HALF_LENGTH, HALF_WIDTH, HALF_DEPTH = 60.0, 4.0, 0.5  # m; a spatial body's walk, which may head any way, on
+# ground HALF_LENGTH wide too (half_width)
 
 
 @dataclass(frozen=True)
@@ -75,12 +76,14 @@ class Terrain:
         mu: Coulomb friction coefficient of the ground-pad contact, in
             [0, 5] (the thesis swept 0.1 to 1.0, 6.2.5); a pair is sampled.
         stairs: a :class:`Stairs` flight on level ground (``slope_deg`` must be 0).
+        half_width: m of ground to either side of the x axis.
     """
 
-    def __init__(self, slope_deg=0.0, mu=1.0, stairs: Stairs | None = None):
+    def __init__(self, slope_deg=0.0, mu=1.0, stairs: Stairs | None = None, half_width: float = HALF_WIDTH):
         if stairs is not None and slope_deg not in (0, 0.0):
             raise ValueError(f"slope_deg must be 0 on stairs, got {slope_deg!r}")
         self.stairs = stairs
+        self.half_width = half_width
         self.slope_range = checked_range("slope_deg", slope_deg, -MAX_SLOPE_DEG, MAX_SLOPE_DEG)
         self.mu_range = checked_range("mu", mu, *MU_RANGE)
         self.slope = math.radians(self.slope_range[0])
@@ -95,7 +98,7 @@ class Terrain:
         if self.stairs is not None:
             self.id = self._build_flight(client)
         else:
-            half = [HALF_LENGTH, HALF_WIDTH, HALF_DEPTH]
+            half = [HALF_LENGTH, self.half_width, HALF_DEPTH]
             shape = client.createCollisionShape(client.GEOM_BOX, halfExtents=half)
             visual = client.createVisualShape(client.GEOM_BOX, halfExtents=half, rgbaColor=[0.55, 0.62, 0.5, 1])
             self.id = client.createMultiBody(0, shape, visual)
@@ -109,7 +112,7 @@ class Terrain:
         edges = [-HALF_LENGTH] + [flight.start + k * flight.run for k in range(flight.steps + 1)] + [HALF_LENGTH]
         shapes, visuals, centres = [], [], []
         for k, (x0, x1) in enumerate(zip(edges[:-1], edges[1:])):
-            half = [0.5 * (x1 - x0), HALF_WIDTH, 0.5 * depth]
+            half = [0.5 * (x1 - x0), self.half_width, 0.5 * depth]
             shade = 0.55 if k % 2 == 0 else 0.65
             shapes.append(client.createCollisionShape(client.GEOM_BOX, halfExtents=half))
             visuals.append(client.createVisualShape(client.GEOM_BOX, halfExtents=half,

@@ -376,7 +376,7 @@ def test_stairs_geometry():
 def test_gait_tracker_counts_steps_and_phases():
     tracker = GaitTracker(("left_foot_pad", "right_foot_pad"), ("left", "right"))
     dt, time = 0.01, 0.0
-    positions = np.zeros((2, 2))
+    positions = np.zeros(2)  # each pad's position along the walk
     # 0.3 s left stance / right swing, 0.1 s double support, alternating; each touchdown 0.3 m further
     pattern = [(1, 0)] * 30 + [(1, 1)] * 10 + [(0, 1)] * 30 + [(1, 1)] * 10
     x = 0.0
@@ -385,7 +385,7 @@ def test_gait_tracker_counts_steps_and_phases():
             previous = tracker._stance[:]
             if (left and not previous[0]) or (right and not previous[1]):
                 x += 0.3
-                positions[:, 0] = x
+                positions[:] = x
             tracker.update(time, dt, np.array([left, right], bool), positions)
             time += dt
     metrics = tracker.metrics()

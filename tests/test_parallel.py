@@ -5,6 +5,7 @@ import json
 import pytest
 
 from bipeds.baselines import reference_policy
+from bipeds.envs.registry import registered_ids
 from bipeds.train.evaluate import evaluate
 from bipeds.train.policies import policy_factory
 
@@ -79,7 +80,8 @@ def test_the_comparison_in_two_workers_matches_one_and_names_the_ids_without_an_
              .read_text() for workers in (1, 2)]
     assert pages[0] == pages[1]
     assert "| `bipeds/M2D4Link-Balance-v0` | PPO |" in pages[0]
-    assert "No agent is shipped yet for 53 of the 54 ids: `M2D2Link-Drop-v0`" in pages[0]
+    ids = len(registered_ids())
+    assert f"No agent is shipped yet for {ids - 1} of the {ids} ids: `M2D2Link-Drop-v0`" in pages[0]
 
 
 def test_worker_pools_end_without_leaking_semaphores():

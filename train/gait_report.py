@@ -1,6 +1,6 @@
 """Gait measurement of the walking reference against the human gait (thesis 3.2, 6.6).
 
-One steady walk per biped: the phase fractions and step rate of the gait
+One steady walk per biped (the planar walkers and b3d-7link): the phase fractions and step rate of the gait
 tracker (bipeds.envs.gait), the vertical ground reaction force of one leg
 over its cycle in body weights (Fig 6.68: human walking is double-peaked
 near 1.3 body weights), and for b2d-7link the hip, knee and ankle paths of
@@ -23,7 +23,7 @@ from bipeds.train.evaluate import run_episode  # noqa: E402
 from bipeds.urdf.kinematics import PlanarKinematics  # noqa: E402
 from bipeds.urdf.parameters import GRAVITY  # noqa: E402
 
-WALKERS = ("b2d-3link", "b2d-5link", "b2d-7link")
+WALKERS = ("b2d-3link", "b2d-5link", "b2d-7link", "b3d-7link")
 STEADY_FROM = 4.0  # s: cycles before this are the start from standing
 HUMAN = {"stance": "~60 %", "swing": "~40 %", "double support": "~25 %", "step rate": "80-100 steps/min",
          "step length": "0.65-0.95 m", "GRF peak": "two peaks ~1.3 / ~1"}  # 3.2, 6.6.3
@@ -59,8 +59,9 @@ def measure(body: str, seed: int = 0):
 
 
 def left_leg_load(trajectory, facts) -> np.ndarray:
-    """Vertical ground reaction force on the left foot, in body weights."""
-    forces = np.asarray(trajectory.pad_forces)[:, :, 1]
+    """Vertical ground reaction force on the left foot, in body weights (the last component of a planar
+    (Fx, Fz) and of a spatial (Fx, Fy, Fz))."""
+    forces = np.asarray(trajectory.pad_forces)[:, :, -1]
     columns = [k for k, name in enumerate(facts["pad_names"]) if name.startswith("left_")]
     return forces[:, columns].sum(axis=1) / facts["weight"]
 

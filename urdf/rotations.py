@@ -56,6 +56,16 @@ def yaw_of(R: np.ndarray) -> float:
     return math.atan2(float(R[1, 0]), float(R[0, 0]))
 
 
+def wrapped(angle: float) -> float:
+    """``angle`` (rad) wrapped into [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def turn(yaw: float) -> np.ndarray:
+    """Rz(yaw): a turn by ``yaw`` about world z."""
+    return unturn(-yaw)
+
+
 def unturn(yaw: float) -> np.ndarray:
     """Rz(-yaw): world vectors seen from a frame turned by ``yaw`` about z."""
     c, s = math.cos(yaw), math.sin(yaw)
