@@ -62,3 +62,11 @@ bipeds/M2D2Link-Stairs-v0: {total_timesteps: 400000}
 bipeds/M2D3Link-Incline-v1: {total_timesteps: 400000}
 bipeds/M2D4Link-Incline-v1: {total_timesteps: 400000}
 bipeds/B2D5Link-Stairs-v0: {total_timesteps: 400000}
+# fine-tuned the same way (400k steps after the agent they start from): the monopeds' drops onto a slope from their
+# shipped drop agents, B2D7Link's and M2D4Link's stairs from their walk agents, M2D3Link's stairs from its incline hop
+bipeds/M2D2Link-SlopeDrop-v0: {total_timesteps: 400000}
+bipeds/M2D3Link-SlopeDrop-v0: {total_timesteps: 400000}
+bipeds/M2D4Link-SlopeDrop-v0: {total_timesteps: 400000}
+bipeds/B2D7Link-Stairs-v0: {total_timesteps: 400000}
+bipeds/M2D4Link-Stairs-v0: {total_timesteps: 400000}
+bipeds/M2D3Link-Stairs-v0: {total_timesteps: 400000}
