@@ -24,7 +24,7 @@ figures of :class:`~bipeds.envs.gait.GaitTracker` and ``distance``, ``speed``
 ``target_speed`` (now) and ``speed_error`` (the mean minus commanded).
 
 A spatial biped walks the same way along ``heading_deg`` (0 = +x, 90 = +y;
-it starts facing it), on ground as wide as it is long: ``distance`` and
+it starts facing it, its feet flat on the slope), on ground as wide as it is long: ``distance`` and
 ``speed`` are along the heading, and success also asks that the centre of
 mass be no farther than ``DRIFT_TOLERANCE`` of the distance to either side of
 the line it set out on when it arrives (``info["lateral_drift"]``, positive
@@ -125,8 +125,12 @@ class Walk(Task):
         return self.distance
 
     def initial_state(self, body, terrain, rng):
-        if body.floating:  # upright, facing the heading
-            q, qd = body.pose_vector((0.0, 0.0, 3.0), turn(self.heading)), np.zeros(len(body.velocity_names))
+        if body.floating:  # upright, facing the heading, the feet flat on the slope
+            axes = body.joint_axes()
+            ankles = {j.name: -terrain.slope * float(np.sign(axes[j.name][1])) for j in body.model.joints
+                      if j.role == "ankle"}
+            q = body.pose_vector((0.0, 0.0, 3.0), turn(self.heading), ankles)
+            qd = np.zeros(len(body.velocity_names))
             revolute = FREE_BASE_POSITIONS + np.flatnonzero(body.revolute_mask)
         else:
             q = body.joint_vector(0.0, 3.0, {}, extensions=level_extensions(body.params))

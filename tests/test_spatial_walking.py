@@ -43,6 +43,20 @@ def test_a_spatial_walk_goes_the_way_heading_deg_says():
     assert abs(info["heading_error"]) < 0.2
 
 
+@pytest.mark.parametrize("slope", [5.0, -5.0])
+def test_b3d_7link_walks_up_and_down_a_5_degree_slope(slope):
+    info, moved, fell = walk("bipeds/B3D7Link-Incline-v0", slope_deg=slope)
+    assert not fell and info["is_success"]
+
+
+def test_a_spatial_walk_on_a_slope_starts_on_flat_feet():
+    env = gym.make("bipeds/B3D7Link-Incline-v0", slope_deg=5.0, scenario="still")
+    _, info = env.reset(seed=0)
+    env.close()
+    clearance = info["pad_positions"][:, 2] - np.tan(np.radians(5.0)) * info["pad_positions"][:, 0]
+    assert np.ptp(clearance) < 0.002  # heels and toes sunk alike (level feet: 0.026 m apart)
+
+
 def test_heading_deg_is_a_spatial_keyword_with_a_range():
     with pytest.raises(ValueError, match="heading_deg is a spatial body's keyword"):
         gym.make("bipeds/B2D5Link-Walk-v0", heading_deg=10.0)

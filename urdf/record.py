@@ -23,7 +23,7 @@ MONOPED_TASKS = {"drop": "Drop", "balance": "Balance", "slope_drop": "SlopeDrop"
 SAGITTAL_BIPED_TASKS = {"drop": "Drop", "balance": "Balance", "walk": "Walk", "incline": "InclineWalk",
                         "stairs": "StairsWalk"}
 SPATIAL_TASKS = {"drop": "Drop", "balance": "Balance"}
-SPATIAL_BIPED_TASKS = {**SPATIAL_TASKS, "walk": "Walk"}
+SPATIAL_BIPED_TASKS = {**SPATIAL_TASKS, "walk": "Walk", "incline": "InclineWalk"}
 
 
 @dataclass(frozen=True)
