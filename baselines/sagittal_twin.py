@@ -22,7 +22,10 @@ independently (5.11).  Here:
 * **Walking**: the twin's walking state machine (:mod:`bipeds.baselines.walking`, its
   first double support a standing start of ``START_SHIFT_TIME``) in the sagittal
   plane, and the frontal stepping of :mod:`bipeds.baselines.spatial_walking` on the
-  frontal hips, told by the state machine which leg stands and which swings.
+  frontal hips, told by the state machine which leg stands and which swings.  The
+  sagittal plane is the body's own heading: nothing turns the body back to the
+  task's heading (the bodies walking so have no hip yaw joint), so a drift of
+  heading goes uncorrected.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from bipeds.baselines.biped_balance import DoubleSupportReference
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.spatial_balance import SpatialReference
 from bipeds.baselines.spatial_walking import START_SHIFT_TIME, FrontalStepping
+from bipeds.baselines.walking import WalkingReference
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.rotations import quaternion_matrix, unturn, yaw_of
@@ -66,8 +70,6 @@ class SagittalTwinReference:
         torque_names = tuple(j.name for j in driven)
         self._planar_limits = np.array([j.torque_limit for j in driven])
         if base.task.walks:
-            from bipeds.baselines.walking import WalkingReference
-
             self.planar = WalkingReference(planar, names, torque_names, self._planar_limits, base.dt,
                                            base.task.command, base.terrain.stairs, start_time=START_SHIFT_TIME)
         else:
@@ -85,7 +87,7 @@ class SagittalTwinReference:
         self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
         self.frontal = self.stepping = None
         frontal = any(spec[n].role.startswith("frontal") for n in self.torque_joint_names)
-        if frontal and base.task.walks:
+        if base.task.walks and any(spec[n].role == "frontal_hip" for n in self.torque_joint_names):
             self.stepping = FrontalStepping(self.params, self.torque_joint_names, base.dt)
         elif frontal:
             self.frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
@@ -146,10 +148,9 @@ class SagittalTwinReference:
                 self._headings[k] = self.heading(obs)
         return list(self._headings)
 
-    @staticmethod
-    def _starting(phase) -> float | None:
+    def _starting(self, phase) -> float | None:
         """How far a walk's weight shift has gone (0 .. 1) in its first double support, then ``None``."""
-        return phase.time / START_SHIFT_TIME if not phase.footholds else None
+        return phase.time / self.planar.start_time if not phase.footholds else None
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)

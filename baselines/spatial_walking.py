@@ -51,13 +51,11 @@ from bipeds.urdf.rotations import quaternion_matrix, yaw_of
 
 ROLL_FREQUENCY = 8.0  # rad/s, the hip-roll servo (the walking state machine's body bandwidth)
 SWING_FREQUENCY = 15.0  # rad/s, the swing leg's lateral servo (the state machine's swing bandwidth)
-DAMPING = 1.0
+DAMPING_RATIO = 1.0
 # the swing foot lands CAPTURE_GAIN tau y_d beyond the centre of mass across the body: at 1 (the capture point) the
-# body's mean sideways speed is neutral, and a foot landing 2 cm off its mark set b3d-7link crabbing at 0.5 m/s;
-# beyond it each step takes some of that speed back (b3d-7link, seeds 100-109 at 0.3 / 0.5 / 0.8 / 1.0 m/s:
-# 1.2 drifted 0.37-0.66 m aside within 3 m at 0.3 m/s (0 of 10), 1.3 walked 37 of 40, 1.4 32 of 40)
+# body's mean sideways speed is neutral and drifts with every misplaced foot; beyond it each step takes some back
 CAPTURE_GAIN = 1.3
-STEP_TIME = 0.5  # s, the twin's single support at its walking speeds (b2d-5link 0.5 m/s: 0.45-0.55 s)
+STEP_TIME = 0.5  # s, about a walker's single support (b3d-7link at 0.5 m/s: 0.55 s)
 MAX_LEG_ANGLE = 0.4  # rad a leg may be swung across the body from its hip's vertical
 START_SHIFT_TIME = 0.6  # s of the first double support, over which the weight shifts toward the first stance foot
 SHIFT_FREQUENCY = 8.0  # rad/s, the weight shift's servo
@@ -103,14 +101,17 @@ class FrontalStepping:
             if spec[name].role != "frontal_hip":
                 continue
             side, point = child[name].side, frames[child[name].name][:3, 3]
+            if abs(axes[name][0]) < 0.5:
+                raise ValueError(f"{name} turns about {np.round(axes[name], 3)} standing: a frontal hip turns "
+                                 "about the body's forward axis")
             carried = self._inertia(frames, lambda link: link.side != side, point, axes[name])
             leg = self._inertia(frames, lambda link: link.side == side, point, axes[name])
             self.hips[side] = FrontalHip(
                 row, FREE_BASE_POSITIONS + names.index(name), FREE_BASE_VELOCITIES + names.index(name),
                 float(np.sign(axes[name][0])), child[name].name,
                 np.flatnonzero([pad.side == side for pad in self.body.model.pads]),
-                capped_gains(carried * ROLL_FREQUENCY**2, 2 * DAMPING * ROLL_FREQUENCY * carried, carried, dt),
-                capped_gains(leg * SWING_FREQUENCY**2, 2 * DAMPING * SWING_FREQUENCY * leg, leg, dt))
+                capped_gains(carried * ROLL_FREQUENCY**2, 2 * DAMPING_RATIO * ROLL_FREQUENCY * carried, carried, dt),
+                capped_gains(leg * SWING_FREQUENCY**2, 2 * DAMPING_RATIO * SWING_FREQUENCY * leg, leg, dt))
         pads = self.body.pads(q0)
         height = float(self.body.kinematics.center_of_mass(frames)[2] - pads[:, 2].min())
         self.tau = math.sqrt(height / GRAVITY)
@@ -121,7 +122,8 @@ class FrontalStepping:
         # reaches the other foot's side after a step time (x0 cosh(T / tau) = width / 2)
         self.start_inset = 0.5 * self.width / math.cosh(STEP_TIME / self.tau)
         mass = self.body.kinematics.total_mass
-        self.sway_height, self.sway_inertia, self.sway_gravity = height, mass * height**2, mass * GRAVITY * height
+        # the whole body leaning on its feet: its inertia and gravity's tipping stiffness (N m/rad) about them
+        self.sway_height, self.sway_inertia, self.sway_tipping = height, mass * height**2, mass * GRAVITY * height
 
     def torques(self, q: np.ndarray, qd: np.ndarray, stance: str, swinging: bool,
                 starting: float | None = None) -> np.ndarray:
@@ -134,11 +136,11 @@ class FrontalStepping:
         across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
         if starting is not None and not swinging:
             return self._shift(q, qd, stance, across, starting, out)
-        if swinging:
-            self._place(q, qd, "right" if stance == "left" else "left", across, out)
-        # the stance hip (in double support both) turns the body link upright against its leg
         up = body[:, 2]
         roll = math.atan2(-float(up @ across), float(up[2]))  # leaning to the right of the heading
+        if swinging:
+            self._place(q, qd, "right" if stance == "left" else "left", across, roll, out)
+        # the stance hip (in double support both) turns the body link upright against its leg
         roll_rate = float(qd[3:6] @ np.array([math.cos(heading), math.sin(heading), 0.0]))
         legs = (stance,) if swinging else tuple(self.hips)
         for side in legs:
@@ -147,7 +149,7 @@ class FrontalStepping:
             out[hip.row] += hip.sign * (kp * roll + kd * roll_rate) / len(legs)
         return out
 
-    def _place(self, q, qd, swing: str, across: np.ndarray, out: np.ndarray) -> None:
+    def _place(self, q, qd, swing: str, across: np.ndarray, roll: float, out: np.ndarray) -> None:
         """The swing hip's torque toward the foothold beyond the lateral capture point (module docstring)."""
         frames = self.body.frames(q)
         com, velocity = self._com(q, qd, frames)
@@ -159,8 +161,6 @@ class FrontalStepping:
         length = max(float(np.linalg.norm(foot - origin)), 1e-3)
         angle = math.asin(max(-1.0, min(1.0, (target - float(origin @ across)) / length)))
         angle = max(-MAX_LEG_ANGLE, min(MAX_LEG_ANGLE, angle))
-        up = (quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T)[:, 2]
-        roll = math.atan2(-float(up @ across), float(up[2]))
         goal = hip.sign * (angle - roll)  # the leg's angle across the body is its joint's turn plus the roll
         kp, kd = hip.swing_gains
         out[hip.row] = kp * (goal - q[hip.column]) - kd * qd[hip.rate_column]
@@ -179,7 +179,7 @@ class FrontalStepping:
         s = min(starting, 1.0)
         goal = middle + s * s * (3.0 - 2.0 * s) * (goal - middle)
         w, inertia = SHIFT_FREQUENCY, self.sway_inertia
-        lean = ((inertia * w * w + self.sway_gravity) * (goal - float(com @ across))
+        lean = ((inertia * w * w + self.sway_tipping) * (goal - float(com @ across))
                 - 2.0 * w * inertia * float(velocity @ across)) / self.sway_height
         for hip in self.hips.values():  # a leg turned toward -y about its foot carries the hips toward +y
             out[hip.row] -= hip.sign * lean / len(self.hips)

@@ -312,7 +312,7 @@ class WalkingReference:
         if self.start_time is not None and phase.double and not phase.footholds:
             # a standing start: the centre of mass held over the feet, both legs as long (the rear knee flexed as
             # the stance one), the load shared as it falls
-            goals.append(self._standing_goal(q, qd, contact))
+            goals.append(self._standing_goal(q, qd, frames, contact))
             rear = self._legs[phase.swing]
             if rear.knee is not None:
                 goals.append(self._joint_servo("knee", self.joint_names.index(rear.knee), q, qd,
@@ -328,12 +328,11 @@ class WalkingReference:
         forces = self.solver.solve(q, qd, Demand(goals, supports, unloading, passive))
         return np.concatenate([self._torque_action(forces), strokes])
 
-    def _standing_goal(self, q, qd, contact):
+    def _standing_goal(self, q, qd, frames, contact):
         """The centre of mass's horizontal acceleration that holds it over the middle of the pads on the
-        ground (critically damped at the body's bandwidth): a row over qdd and its value."""
+        ground (critically damped at ``BANDWIDTH["standing"]``): a row over qdd and its value."""
         cg, cg_velocity = self.kin.center_of_mass(q, qd)
         row = np.array([(self.kin.center_of_mass(q + 1e-6 * e, qd)[0][0] - cg[0]) / 1e-6 for e in np.eye(self.n)])
-        frames = self.kin.frames(q, qd)
         pads = [self.kin.point(frames, pad.parent, *self.params.pad_center(pad))[0]
                 for side in self.params.legs for pad, r in zip(self._pads[side], self._pad_rows[side]) if contact[r]]
         middle = float(np.mean(pads)) if pads else float(cg[0])

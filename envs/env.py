@@ -162,6 +162,9 @@ class BipedEnv(gym.Env):
         self.task.bind(self.params)
         self.terrain = Terrain(self.task.default_slope_deg if slope_deg is None else slope_deg, mu,
                                **self.task.terrain_features())
+        if self.task.heading and (self.terrain.stairs is not None or any(self.terrain.slope_range)):
+            raise ValueError(f"heading_deg must be 0 on a slope or stairs, which rise along +x; got "
+                             f"{math.degrees(self.task.heading):g} with slope_deg={self.terrain.slope_range}")
         self.reward_weights = self._weights(reward_weights)
         self.terminate_when_fallen = checked_bool("terminate_when_fallen", terminate_when_fallen)
         self.physics_dt, self.frame_skip = physics_dt, frame_skip

@@ -76,7 +76,7 @@ class Walk(Task):
                  speed_change=None, reset_noise_scale: float = 0.01, heading_deg: float | None = None):
         super().__init__(scenario, reset_noise_scale)
         self.heading_deg = None if heading_deg is None else checked_number("heading_deg", heading_deg, -180.0, 180.0)
-        self.heading = math.radians(heading_deg or 0.0)
+        self.heading = math.radians(self.heading_deg or 0.0)
         self.target_speed = checked_number("target_speed", target_speed, *self.speed_range)
         if speed_change is not None:
             if not isinstance(speed_change, (tuple, list)) or len(speed_change) != 2:
@@ -156,6 +156,7 @@ class Walk(Task):
         return float(reading.com_velocity_3d[:2] @ (math.cos(self.heading), math.sin(self.heading)))
 
     def pads_along(self, reading) -> np.ndarray:
+        """Each pad's position (m) along the walk."""
         if not self.spatial:
             return reading.pad_positions[:, 0]
         return reading.pad_positions_3d[:, :2] @ (math.cos(self.heading), math.sin(self.heading))

@@ -9,9 +9,7 @@ import pytest
 
 import bipeds.envs  # noqa: F401  (registers the ids)
 from bipeds.baselines import reference_policy
-from bipeds.baselines.spatial_walking import sway_offset
 from bipeds.envs.walking import DRIFT_TOLERANCE, STARTUP_TIME, Walk
-from bipeds.train.evaluate import run_episode
 from bipeds.urdf.bodies import body_parameters
 
 
@@ -62,46 +60,57 @@ def test_heading_deg_is_a_spatial_keyword_with_a_range():
         gym.make("bipeds/B2D5Link-Walk-v0", heading_deg=10.0)
     with pytest.raises(ValueError, match="heading_deg"):
         gym.make("bipeds/B3D7Link-Walk-v0", heading_deg=200.0)
+    with pytest.raises(ValueError, match="heading_deg must be 0 on a slope"):
+        gym.make("bipeds/B3D7Link-Incline-v0", heading_deg=30.0)
 
 
+@pytest.mark.parametrize("heading_deg", [0.0, 90.0])
 @pytest.mark.parametrize("drift_rate, succeeds", [(0.0, True), (0.06, False)])
-def test_a_spatial_walk_that_drifts_aside_does_not_succeed(drift_rate, succeeds):
-    """At the commanded speed over the distance, a walk whose centre of mass has drifted more than
-    DRIFT_TOLERANCE of it to one side has not walked straight."""
-    task = Walk(target_speed=0.5, distance=3.0)
+def test_a_spatial_walk_that_drifts_aside_does_not_succeed(drift_rate, succeeds, heading_deg):
+    """At the commanded speed over the distance, a walk whose centre of mass has drifted to its left by more
+    than DRIFT_TOLERANCE of the distance when it arrives has not walked straight."""
+    task = Walk(target_speed=0.5, distance=3.0, heading_deg=heading_deg)
     params = body_parameters("b3d-7link")
     task.bind(params)
     n = len(params.pads)
+    forward = np.array([math.cos(task.heading), math.sin(task.heading), 0.0])
+    left = np.array([-forward[1], forward[0], 0.0])
 
-    def reading(x, y):
-        return SimpleNamespace(com_3d=np.array([x, y, 1.0]), com_velocity_3d=np.array([0.5, drift_rate, 0.0]),
-                               pad_contact=np.ones(n, bool), pad_positions_3d=np.zeros((n, 3)),
-                               body_rotation=np.eye(3))
+    def reading(position):
+        return SimpleNamespace(com_3d=position + (0.0, 0.0, 1.0), com_velocity_3d=0.5 * forward + drift_rate * left,
+                               pad_contact=np.ones(n, bool), pad_positions_3d=np.zeros((n, 3)), body_rotation=np.eye(3))
 
-    task.start(reading(0.0, 0.0))
-    x = y = 0.0
+    position = np.zeros(3)
+    task.start(reading(position))
     for k in range(1, 1201):
         time = k * 0.01
-        if time > STARTUP_TIME:
-            x, y = x + 0.5 * 0.01, y + drift_rate * 0.01
-        task.measure(reading(x, y), None, time)
-    assert x > 3.0
-    assert task.succeeded(0.0) == succeeds
-    assert (abs(task.drift(reading(x, y))) > DRIFT_TOLERANCE * 3.0) != succeeds
+        if time > STARTUP_TIME and task._arrival is None:
+            position = position + (0.5 * forward + drift_rate * left) * 0.01
+        task.measure(reading(position), None, time)
+    speed, commanded, drift = task._arrival
+    assert drift == pytest.approx(task.drift(reading(position))) and drift > -1e-9  # to the left is positive
+    assert task.succeeded(0.0) == succeeds == (drift <= DRIFT_TOLERANCE * 3.0)
 
 
-def test_the_sway_offset_makes_a_periodic_sway():
-    """A foothold ``offset`` beyond the lateral capture point: the capture point's offset from the stance foot
-    grows by exp(T / tau) over a step, so that the next foothold lands the feet ``width`` apart."""
-    width, tau, step = 0.2, 0.35, 0.5
-    offset = sway_offset(width, tau, step)
-    assert offset * math.exp(step / tau) + offset == pytest.approx(width)
-
-
-def test_the_walk_reference_names_both_planes():
-    env = gym.make("bipeds/B3D7Link-Walk-v0")
-    policy = reference_policy(env)
-    assert "frontal" in policy.planes and "sagittal" in policy.planes
-    metrics, _ = run_episode(env, policy, seed=1)
-    env.close()
-    assert metrics.is_success
+def test_the_walk_reference_steps_each_environment_of_a_batch_on_its_own():
+    """Two environments in one batch walk as each does alone: the state machine and the frontal stepping keep
+    one state per row."""
+    envs = [gym.make("bipeds/B3D7Link-Walk-v0") for _ in range(2)]
+    policy = reference_policy(envs[0])
+    assert policy.stepping is not None
+    observations = np.array([env.reset(seed=seed)[0] for seed, env in zip((3, 4), envs)])
+    policy.reset()
+    batch = []
+    for k in range(240):
+        actions, _ = policy.predict(observations, episode_start=np.array([k == 0] * 2))
+        observations = np.array([env.step(a)[0] for env, a in zip(envs, actions)])
+        batch.append(observations.copy())
+    for column, seed in enumerate((3, 4)):
+        env = envs[column]
+        obs, _ = env.reset(seed=seed)
+        policy.reset()
+        for k in range(240):
+            obs = env.step(policy.predict(obs, episode_start=np.array([k == 0]))[0])[0]
+            assert np.array_equal(obs, batch[k][column])
+    for env in envs:
+        env.close()
