@@ -7,7 +7,8 @@ touchdowns come the step count, step length (horizontal distance between
 successive touchdowns), step frequency (steps per second between the first
 and the last touchdown) and the stance / swing / double-support fractions of
 the time since the first step, to set beside the human figures of 3.2 (stance
-about 60 % of the cycle, double support about 25 %, 80-100 steps/min).
+about 60 % of the cycle, double support about 25 %, 80-100 steps/min), for
+both legs together and for each.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ class GaitTracker:
         self._time_since_first = 0.0
         self._stance_time = 0.0
         self._double_time = 0.0
+        self._leg_stance_time = [0.0] * len(self.legs)
 
     def update(self, time: float, dt: float, pad_contact: np.ndarray, pad_along: np.ndarray) -> None:
         """One step: each pad's contact flag and its position (m) along the walk."""
@@ -45,21 +47,29 @@ class GaitTracker:
             self._time_since_first += dt
             self._stance_time += dt * sum(stance) / len(stance)
             self._double_time += dt * all(stance)
+            for k, down in enumerate(stance):
+                self._leg_stance_time[k] += dt * down
 
     @property
     def step_count(self) -> int:
         return len(self.touchdowns)
 
     def metrics(self) -> dict[str, float]:
-        """Step count, mean step length (m), step frequency (1/s) and phase fractions."""
+        """Step count, mean step length (m), step frequency (1/s) and phase fractions; per leg
+        (``<leg>_step_length``, ``<leg>_stance_fraction``) the steps it lands and the time it stands."""
         xs = [x for _, _, x in self.touchdowns]
         times = [t for t, _, _ in self.touchdowns]
         span = times[-1] - times[0] if len(times) > 1 else 0.0
         elapsed = self._time_since_first
-        return {
+        out = {
             "step_count": self.step_count,
             "step_length": float(np.mean(np.abs(np.diff(xs)))) if len(xs) > 1 else 0.0,
             "step_frequency": (len(times) - 1) / span if span > 0 else 0.0,
             "stance_fraction": self._stance_time / elapsed if elapsed > 0 else 0.0,
             "double_support_fraction": self._double_time / elapsed if elapsed > 0 else 0.0,
         }
+        for k, leg in enumerate(self.legs):  # a leg's step: from the last touchdown before its own
+            steps = [abs(x - xs[j - 1]) for j, (_, landed, x) in enumerate(self.touchdowns) if j and landed == leg]
+            out[f"{leg}_step_length"] = float(np.mean(steps)) if steps else 0.0
+            out[f"{leg}_stance_fraction"] = self._leg_stance_time[k] / elapsed if elapsed > 0 else 0.0
+        return out

@@ -395,6 +395,10 @@ def test_gait_tracker_counts_steps_and_phases():
     # measured from the first touchdown (t = 0.3 s) to the end (2.4 s): six double supports, five singles
     assert metrics["double_support_fraction"] == pytest.approx(0.6 / 2.1, abs=0.01)
     assert metrics["stance_fraction"] == pytest.approx((2 * 0.6 + 1.5) / (2 * 2.1), abs=0.01)
+    # each leg lands 0.3 m steps; from the first touchdown (the right's) the right stands 1.5 of 2.1 s, the left 1.2
+    assert metrics["left_step_length"] == pytest.approx(0.3) and metrics["right_step_length"] == pytest.approx(0.3)
+    assert metrics["right_stance_fraction"] == pytest.approx(1.5 / 2.1, abs=0.01)
+    assert metrics["left_stance_fraction"] == pytest.approx(1.2 / 2.1, abs=0.01)
 
 
 def test_frontal_biped_moves_in_the_world_y_z_plane():
