@@ -2,7 +2,8 @@
 
     python benchmarks/spatial_rate.py [--steps 1200] [--repeats 5] [--match B3D10Link]
 
-For each spatial body, ``--steps`` control steps of ``<Body>-Balance-v0`` (scenario ``still``,
+For each spatial body, ``--steps`` control steps of ``<Body>-Balance-v0`` and of its walk where it has one
+(scenario ``still``,
 episodes from seed 0 up to the time limit) under the reference policy are recorded; their actions
 are then replayed from the same resets (untimed), interleaved, ``--repeats`` times each (the median
 is printed) through:
@@ -30,7 +31,7 @@ import bipeds.envs  # noqa: F401
 from bipeds.baselines import reference_policy
 from bipeds.envs.registry import registered_ids
 
-SPATIAL = [i for i in registered_ids() if "3D" in i and i.endswith("-Balance-v0")]
+SPATIAL = [i for i in registered_ids() if "3D" in i and i.endswith(("-Balance-v0", "-Walk-v0"))]
 
 
 def recorded_actions(env_id: str, steps: int) -> list[np.ndarray]:
