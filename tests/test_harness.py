@@ -79,6 +79,7 @@ def test_the_gif_plays_at_the_frames_rate(tmp_path):
 
 
 def test_cli_evaluates_a_shipped_agent(tmp_path):
+    from bipeds.envs.registry import registered_ids
     from bipeds.train.agents import shipped_ids
 
     assert "bipeds/M2D2Link-Balance-v0" in shipped_ids()
@@ -89,7 +90,8 @@ def test_cli_evaluates_a_shipped_agent(tmp_path):
     data = json.loads(out.read_text())
     assert data["policy"] == "ppo" and len(data["episodes"]) == 2
     assert {"seed", "is_success", "return", "length"} <= set(data["episodes"][0])
-    missing = run_cli("eval", "bipeds/M2D3Link-SlopeDrop-v0", "--policy", "ppo", "--episodes", "1")
+    without = next(i for i in registered_ids() if i not in shipped_ids())
+    missing = run_cli("eval", without, "--policy", "ppo", "--episodes", "1")
     assert missing.returncode == 2 and "no shipped agent" in missing.stderr
 
 
