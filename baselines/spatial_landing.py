@@ -109,7 +109,7 @@ class FlightServo:
         return goals
 
     def torques(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        velocity = self._com_velocity(q, qd)
+        velocity = self.body.com_velocity(q, qd)
         goals = self.goals(q, velocity)
         angles = np.array([q[self._column[n]] for n in self.torque_joint_names])
         rates = np.array([qd[FREE_BASE_VELOCITIES + self._column[n] - FREE_BASE_POSITIONS]
@@ -126,12 +126,3 @@ class FlightServo:
         accelerations = settling_accelerations(errors, rates, frequency, self.dt)
         columns = np.ix_(self._velocity_columns, self._velocity_columns)
         return np.linalg.solve(np.linalg.inv(self.body.dynamics.mass_matrix(q))[columns], accelerations)
-
-    def _com_velocity(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """The centre of mass's world velocity, by differencing the kinematics along the rates."""
-        step = 1e-6
-        nu = self.body.velocity(q, qd)
-        ahead = self.body.kinematics.center_of_mass(self.body.frames(self.body.moved(q, step * nu)))
-        behind = self.body.kinematics.center_of_mass(self.body.frames(self.body.moved(q, -step * nu)))
-        return (ahead - behind) / (2 * step)
-

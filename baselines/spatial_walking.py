@@ -152,7 +152,8 @@ class FrontalStepping:
     def _place(self, q, qd, swing: str, across: np.ndarray, roll: float, out: np.ndarray) -> None:
         """The swing hip's torque toward the foothold beyond the lateral capture point (module docstring)."""
         frames = self.body.frames(q)
-        com, velocity = self._com(q, qd, frames)
+        com = self.body.kinematics.center_of_mass(frames)
+        velocity = self.body.com_velocity(q, qd)
         side = 1.0 if swing == "left" else -1.0
         target = float(com @ across) + CAPTURE_GAIN * self.tau * float(velocity @ across) + side * self.offset
         hip = self.hips[swing]
@@ -171,7 +172,8 @@ class FrontalStepping:
         lean phi carries the centre of mass h phi sideways, an inverted pendulum of inertia m h^2 that gravity
         tips at m g h, servoed critically damped at SHIFT_FREQUENCY along a smooth step to the start's goal."""
         frames = self.body.frames(q)
-        com, velocity = self._com(q, qd, frames)
+        com = self.body.kinematics.center_of_mass(frames)
+        velocity = self.body.com_velocity(q, qd)
         pads = self.body.kinematics.pad_positions(frames)
         foot = float(pads[self.hips[stance].pads].mean(axis=0) @ across)
         middle = float(pads.mean(axis=0) @ across)  # where a standing body's centre of mass starts
@@ -201,11 +203,3 @@ class FrontalStepping:
             total += link.inertial.mass * float(across @ across) + float(
                 local @ np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]) @ local)
         return total
-
-    def _com(self, q, qd, frames):
-        """The centre of mass (world, m) and its velocity, by differencing the kinematics along the rates."""
-        step = 1e-6
-        nu = self.body.velocity(q, qd)
-        ahead = self.body.kinematics.center_of_mass(self.body.frames(self.body.moved(q, step * nu)))
-        behind = self.body.kinematics.center_of_mass(self.body.frames(self.body.moved(q, -step * nu)))
-        return self.body.kinematics.center_of_mass(frames), (ahead - behind) / (2 * step)

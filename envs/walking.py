@@ -77,6 +77,7 @@ class Walk(Task):
         super().__init__(scenario, reset_noise_scale)
         self.heading_deg = None if heading_deg is None else checked_number("heading_deg", heading_deg, -180.0, 180.0)
         self.heading = math.radians(self.heading_deg or 0.0)
+        self._forward = (math.cos(self.heading), math.sin(self.heading))  # the heading's unit vector
         self.target_speed = checked_number("target_speed", target_speed, *self.speed_range)
         if speed_change is not None:
             if not isinstance(speed_change, (tuple, list)) or len(speed_change) != 2:
@@ -147,19 +148,19 @@ class Walk(Task):
         """The centre of mass's position (m) along the walk: its x, or along a spatial body's heading."""
         if not self.spatial:
             return float(reading.com[0])
-        return float(reading.com_3d[:2] @ (math.cos(self.heading), math.sin(self.heading)))
+        return float(reading.com_3d[:2] @ self._forward)
 
     def speed_along(self, reading) -> float:
         """The centre of mass's speed (m/s) along the walk."""
         if not self.spatial:
             return float(reading.com_velocity[0])
-        return float(reading.com_velocity_3d[:2] @ (math.cos(self.heading), math.sin(self.heading)))
+        return float(reading.com_velocity_3d[:2] @ self._forward)
 
     def pads_along(self, reading) -> np.ndarray:
         """Each pad's position (m) along the walk."""
         if not self.spatial:
             return reading.pad_positions[:, 0]
-        return reading.pad_positions_3d[:, :2] @ (math.cos(self.heading), math.sin(self.heading))
+        return reading.pad_positions_3d[:, :2] @ self._forward
 
     def start(self, reading) -> None:
         self.gait.reset()

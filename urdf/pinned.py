@@ -141,6 +141,14 @@ class PinnedBody:
         R = quaternion_matrix(q[3:7])
         return np.concatenate([R.T @ qd[3:6], R.T @ qd[:3], qd[FREE_BASE_VELOCITIES + np.array(self.free, dtype=int)]])
 
+    def com_velocity(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The centre of mass's world velocity (m/s), by differencing the kinematics along the rates."""
+        step = 1e-6
+        nu = self.velocity(q, qd)
+        ahead = self.kinematics.center_of_mass(self.frames(self.moved(q, step * nu)))
+        behind = self.kinematics.center_of_mass(self.frames(self.moved(q, -step * nu)))
+        return (ahead - behind) / (2 * step)
+
     def potential(self, q: np.ndarray) -> np.ndarray:
         """Gravity's potential (J) plus the passive joints' springs'."""
         com = self.kinematics.center_of_mass(self.frames(q))
