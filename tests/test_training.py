@@ -68,6 +68,25 @@ def test_a_new_run_in_a_used_folder_starts_its_own_learning_curve(tmp_path):
     assert len(first) >= 2 and again == first  # same seed, same run, recorded once
 
 
+def test_a_fine_tune_into_a_used_folder_starts_its_own_learning_curve(run_dir, tmp_path):
+    """A run resumed from another run's checkpoint (a fine-tune, as the stairs agents from the walks) into a
+    folder an earlier run had used appended its evaluations to that run's curve; a run resumed from its own
+    checkpoint goes on with its curve."""
+    def steps(run):
+        return [row.split(",")[0] for row in (run / "learning_curve.csv").read_text().splitlines()[1:]]
+
+    used = train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides=SMOKE, progress=False)
+    earlier = steps(used)
+    checkpoint = sorted((run_dir / "checkpoints").glob("ppo_*_steps.zip"))[-1]
+    tuned = steps(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, resume=checkpoint, progress=False,
+                        overrides={**SMOKE, "total_timesteps": 128}))
+    assert earlier and tuned and min(map(int, tuned)) > max(map(int, earlier))  # its own rows alone
+    own = sorted((tmp_path / "checkpoints").glob("ppo_*_steps.zip"))[-1]
+    continued = steps(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, resume=own, progress=False,
+                            overrides={**SMOKE, "total_timesteps": 128}))
+    assert continued[: len(tuned)] == tuned and len(continued) > len(tuned), (earlier, tuned, continued)
+
+
 def test_config_merges_default_and_rejects_unknown_keys():
     config = load_config("bipeds/M2D3Link-Drop-v0", overrides={"learning_rate": 1e-3})
     assert config["learning_rate"] == 1e-3 and config["n_envs"] == 2

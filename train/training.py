@@ -100,8 +100,11 @@ def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: di
     config = load_config(env_id, config_path, overrides)
     run_dir = Path(run_dir or Path("runs") / f"{env_id.split('/')[-1]}-seed{seed}")
     run_dir.mkdir(parents=True, exist_ok=True)
-    if not resume:  # a new run: an earlier run's curve and best agent in this folder are not its own
+    if not (resume and Path(resume).resolve().is_relative_to(run_dir.resolve())):
+        # a new run, or a fine-tune from another run's checkpoint: the curve, best agent and kickstart record
+        # an earlier run left in this folder are not its own; a run resumed from its own checkpoint goes on
         (run_dir / "learning_curve.csv").unlink(missing_ok=True)
+        (run_dir / "kickstart.yaml").unlink(missing_ok=True)
         shutil.rmtree(run_dir / "best", ignore_errors=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(
         {"env_id": env_id, "seed": seed, "command": command, "resumed_from": str(resume) if resume else None,
