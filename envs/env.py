@@ -166,6 +166,7 @@ class BipedEnv(gym.Env):
             raise ValueError(f"heading_deg must be 0 on a slope or stairs, which rise along +x; got "
                              f"{math.degrees(self.task.heading):g} with slope_deg={self.terrain.slope_range}")
         self.reward_weights = self._weights(reward_weights)
+        self._reward_keys = {k: f"reward_{k}" for k in (*self.reward_weights, "success")}
         self.terminate_when_fallen = checked_bool("terminate_when_fallen", terminate_when_fallen)
         self.physics_dt, self.frame_skip = physics_dt, frame_skip
         self.dt = physics_dt * frame_skip
@@ -275,35 +276,38 @@ class BipedEnv(gym.Env):
             self._pads.measure()
         self.time = 0.0
         self._balanced_steps = 0
-        self._torques[:] = 0.0
+        self._torques = np.zeros(len(self.body.torque_joints))
         self._reading = self.body.read(self.ground, self._pads)
         self._start_com = self._reading.com_3d.copy()
         state = posture.assess(self._reading, self.task.body_goal)
-        self._count_balanced(state)
+        self._balanced_steps = 1 if state.balanced else 0
         self.task.start(self._reading)
         extras = self.task.measure(self._reading, state, self.time)
         self._finite_reading = self._reading
         success = self.task.succeeded(self._balanced_steps * self.dt)
-        return self._observation(), self._info(self._reading, state, dict.fromkeys(self.reward_weights, 0.0), extras,
-                                               success)
+        return self._observation(), self._info(self._reading, state.balanced, dict.fromkeys(self.reward_weights, 0.0),
+                                               extras, success)
 
     def step(self, action):
         action = self._check_action(action)
         body = self.body
         n_torque = len(body.torque_joints)
-        self._torques = speed_envelope(action[:n_torque] * body.torque_limits, self._reading.qd[self._torque_rates])
+        rates = self._reading.qd.tolist()
+        torques = speed_envelope([a * limit for a, limit in zip(action.tolist(), body.torque_limits.tolist())],
+                                 [rates[k] for k in self._torque_rates])
+        self._torques = np.array(torques)
         if body.servo_joints:
             stroke = action[n_torque:]
             targets = np.where(stroke < 0, -EXTENSION_RANGE[0], EXTENSION_RANGE[1]) * stroke
             self._set_motors(body.id, body.servo_joints, p.POSITION_CONTROL, targetPositions=targets,
                              forces=self._servo_forces, positionGains=self._servo_gains,
                              velocityGains=self._servo_gains)
-        torques = self._torques.tolist()
+        pushed = self.task.push_force != 0.0
         for k in range(self.frame_skip):
             self._set_motors(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
             if body.passive_joints:  # 4.2.4's passive spring-dampers
                 self._set_motors(body.id, body.passive_joints, p.TORQUE_CONTROL, forces=body.spring_torques())
-            push = self.task.external_force(self.time + k * self.physics_dt)
+            push = self.task.external_force(self.time + k * self.physics_dt) if pushed else 0.0
             if push and body.floating:  # horizontal, at the body link's centre of mass
                 self._push_spatial(push)
             elif push:  # horizontal in the world, given in the body link's frame
@@ -316,8 +320,9 @@ class BipedEnv(gym.Env):
         self.time += self.dt
         reading = self._reading = body.read(self.ground, self._pads)
 
-        finite = bool(np.isfinite(reading.q).all() and np.isfinite(reading.qd).all())
-        if not (finite and np.abs(reading.qd).max() <= MAX_RATE):
+        fastest = float(np.abs(reading.qd).max())  # NaN where a rate is NaN
+        finite = math.isfinite(fastest) and bool(np.isfinite(reading.q).all())
+        if not (finite and fastest <= MAX_RATE):
             reason = BLOW_UP_REASON
             state = None
             extras = {}
@@ -325,14 +330,17 @@ class BipedEnv(gym.Env):
             state = posture.assess(reading, self.task.body_goal)
             reason = state.fall_reason if self.terminate_when_fallen else None
             extras = self.task.measure(reading, state, self.time)
-        self._count_balanced(state)
+        balanced = state is not None and state.balanced
+        self._balanced_steps = self._balanced_steps + 1 if balanced else 0
         success = reason is None and self.task.succeeded(self._balanced_steps * self.dt)
         if state is None:
             weighted = dict.fromkeys(self.reward_weights, 0.0)
         else:
-            terms = {**self.task.reward_terms(state, reading, action), "success": float(success)}
-            weighted = {k: self.reward_weights[k] * v for k, v in terms.items()}
-        info = self._info(reading, state, weighted, extras, success)
+            terms = self.task.reward_terms(state, reading, action)
+            terms["success"] = float(success)
+            weights = self.reward_weights
+            weighted = {k: weights[k] * v for k, v in terms.items()}
+        info = self._info(reading, balanced, weighted, extras, success)
         if reason is not None:
             info["termination_reason"] = reason
         if finite:  # the state reached, a runaway one included; a non-finite one leaves the last finite state
@@ -382,39 +390,35 @@ class BipedEnv(gym.Env):
     # -- internals ---------------------------------------------------------------
     def _check_action(self, action) -> np.ndarray:
         """The action as float64 clipped to [-1, 1]; a wrong shape, dtype or a non-finite entry is refused."""
-        n = self.action_space.shape[0]
+        shape = self.action_space.shape
         try:
             array = np.asarray(action)
         except (TypeError, ValueError):
             array = np.asarray(None)
         if array.dtype.kind not in "fiu":  # bool, complex, strings, objects
-            raise ActionTypeError(f"action must be an array of {n} real numbers in [-1, 1], got {action!r}")
-        if array.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {array.shape}")
+            raise ActionTypeError(f"action must be an array of {shape[0]} real numbers in [-1, 1], got {action!r}")
+        if array.shape != shape:
+            raise ValueError(f"action must have shape {shape}, got {array.shape}")
         if not np.isfinite(array).all():
             raise ValueError(f"action must be finite (no NaN or inf), got {array}")
-        return array.astype(np.float64).clip(-1.0, 1.0)
+        return np.minimum(np.maximum(array.astype(np.float64), -1.0), 1.0)
 
     def _observation(self, reading=None) -> np.ndarray:
         """The observation of ``reading`` (default: the last one)."""
         reading = self._reading if reading is None else reading
-        return np.concatenate([reading.q, reading.qd, reading.pad_contact]).astype(np.float32)
+        return np.concatenate([reading.q, reading.qd, reading.pad_contact], dtype=np.float32)
 
-    def _count_balanced(self, state) -> None:
-        """Advance the run of consecutive balanced steps (``is_success`` needs SETTLE_TIME of it)."""
-        self._balanced_steps = self._balanced_steps + 1 if state is not None and state.balanced else 0
-
-    def _info(self, reading, state, weighted: dict[str, float], extras: dict, success: bool) -> dict:
-        info = {f"reward_{k}": v for k, v in weighted.items()}
+    def _info(self, reading, balanced: bool, weighted: dict[str, float], extras: dict, success: bool) -> dict:
+        info = {self._reward_keys[k]: v for k, v in weighted.items()}
         info.update(extras)
         info.update(
             time=self.time,
-            balanced=state is not None and state.balanced,
+            balanced=balanced,
             is_success=success,
             com=reading.com, com_velocity=reading.com_velocity,
             link_angles=reading.link_angles, link_rates=reading.link_rates,
             pad_forces=reading.pad_forces, pad_contact=reading.pad_contact,
-            torques=self._torques.copy(), slope_deg=self.terrain.slope_deg, mu=self.terrain.mu,
+            torques=self._torques, slope_deg=self.terrain.slope_deg, mu=self.terrain.mu,
         )
         if self.body.floating:
             roll, pitch, yaw = body_rpy(reading.body_rotation)

@@ -24,6 +24,7 @@ class GaitTracker:
     def __init__(self, pad_names: tuple[str, ...], legs: tuple[str, ...]):
         self.legs = legs
         self._rows = [np.array([n.startswith(leg + "_") for n in pad_names]) for leg in legs]
+        self._pads_of = [np.flatnonzero(rows).tolist() for rows in self._rows]
         self.reset()
 
     def reset(self) -> None:
@@ -34,13 +35,16 @@ class GaitTracker:
         self._stance_time = 0.0
         self._double_time = 0.0
         self._leg_stance_time = [0.0] * len(self.legs)
+        self._step_figures = self._touchdown_figures()  # what the touchdowns give, recomputed at each one
 
     def update(self, time: float, dt: float, pad_contact: np.ndarray, pad_along: np.ndarray) -> None:
         """One step: each pad's contact flag and its position (m) along the walk."""
-        stance = [bool(pad_contact[rows].any()) for rows in self._rows]
+        contact = pad_contact.tolist()
+        stance = [any(contact[i] for i in pads) for pads in self._pads_of]
         for k, (leg, rows) in enumerate(zip(self.legs, self._rows)):
             if stance[k] and not self._stance[k] and self._air_time[k] >= MIN_SWING:
                 self.touchdowns.append((time, leg, float(pad_along[rows].mean())))
+                self._step_figures = self._touchdown_figures()
             self._air_time[k] = 0.0 if stance[k] else self._air_time[k] + dt
         self._stance = stance
         if self.touchdowns:
@@ -57,19 +61,28 @@ class GaitTracker:
     def metrics(self) -> dict[str, float]:
         """Step count, mean step length (m), step frequency (1/s) and phase fractions; per leg
         (``<leg>_step_length``, ``<leg>_stance_fraction``) the steps it lands and the time it stands."""
-        xs = [x for _, _, x in self.touchdowns]
-        times = [t for t, _, _ in self.touchdowns]
-        span = times[-1] - times[0] if len(times) > 1 else 0.0
+        step_count, step_length, step_frequency, leg_step_lengths = self._step_figures
         elapsed = self._time_since_first
         out = {
-            "step_count": self.step_count,
-            "step_length": float(np.mean(np.abs(np.diff(xs)))) if len(xs) > 1 else 0.0,
-            "step_frequency": (len(times) - 1) / span if span > 0 else 0.0,
+            "step_count": step_count,
+            "step_length": step_length,
+            "step_frequency": step_frequency,
             "stance_fraction": self._stance_time / elapsed if elapsed > 0 else 0.0,
             "double_support_fraction": self._double_time / elapsed if elapsed > 0 else 0.0,
         }
-        for k, leg in enumerate(self.legs):  # a leg's step: from the last touchdown before its own
-            steps = [abs(x - xs[j - 1]) for j, (_, landed, x) in enumerate(self.touchdowns) if j and landed == leg]
-            out[f"{leg}_step_length"] = float(np.mean(steps)) if steps else 0.0
+        for k, leg in enumerate(self.legs):
+            out[f"{leg}_step_length"] = leg_step_lengths[k]
             out[f"{leg}_stance_fraction"] = self._leg_stance_time[k] / elapsed if elapsed > 0 else 0.0
         return out
+
+    def _touchdown_figures(self) -> tuple[int, float, float, list[float]]:
+        """Step count, mean step length, step frequency and each leg's mean step length (a leg's step: from
+        the last touchdown before its own) of the touchdowns so far."""
+        xs = [x for _, _, x in self.touchdowns]
+        times = [t for t, _, _ in self.touchdowns]
+        span = times[-1] - times[0] if len(times) > 1 else 0.0
+        leg_steps = [[abs(x - xs[j - 1]) for j, (_, landed, x) in enumerate(self.touchdowns) if j and landed == leg]
+                     for leg in self.legs]
+        return (len(self.touchdowns), float(np.mean(np.abs(np.diff(xs)))) if len(xs) > 1 else 0.0,
+                (len(times) - 1) / span if span > 0 else 0.0,
+                [float(np.mean(steps)) if steps else 0.0 for steps in leg_steps])

@@ -286,7 +286,7 @@ def test_the_speed_envelope_takes_only_driving_torque_past_the_rated_speed():
     torques = np.array([10.0, 10.0, 10.0, -10.0, 10.0, -10.0])
     speeds = np.array([RATED_SPEED, (RATED_SPEED + NO_LOAD_SPEED) / 2, NO_LOAD_SPEED + 1, -NO_LOAD_SPEED,
                        -NO_LOAD_SPEED - 1, 2 * NO_LOAD_SPEED])
-    np.testing.assert_allclose(speed_envelope(torques, speeds), [10.0, 5.0, 0.0, 0.0, 10.0, -10.0])
+    np.testing.assert_allclose(speed_envelope(torques.tolist(), speeds.tolist()), [10.0, 5.0, 0.0, 0.0, 10.0, -10.0])
 
 
 def test_physics_blow_up_ends_the_episode_with_a_reason():

@@ -40,14 +40,13 @@ RATED_SPEED = 50.0  # rad/s: full torque up to this joint speed
 NO_LOAD_SPEED = 100.0  # rad/s: no driving torque from this joint speed on
 
 
-def speed_envelope(torques: np.ndarray, speeds: np.ndarray) -> np.ndarray:
+def speed_envelope(torques: list[float], speeds: list[float]) -> list[float]:
     """The part of ``torques`` (N m) the actuators deliver at joint ``speeds`` (rad/s; module docstring),
-    one entry per joint (1-D, float64).  Joint by joint in floats: a body has a few joints, and the env
-    calls this every step."""
+    one entry per joint.  Joint by joint in plain floats: a body has a few joints, and the env calls this
+    every step."""
     span = NO_LOAD_SPEED - RATED_SPEED
-    return np.array([torque * min(max((NO_LOAD_SPEED - abs(speed)) / span, 0.0), 1.0) if torque * speed > 0.0
-                     else torque for torque, speed in zip(np.asarray(torques, float).tolist(),
-                                                          np.asarray(speeds, float).tolist())])
+    return [torque * min(max((NO_LOAD_SPEED - abs(speed)) / span, 0.0), 1.0) if torque * speed > 0.0 else torque
+            for torque, speed in zip(torques, speeds)]
 
 
 def with_torque_limits(model: BodyModel) -> BodyModel:
