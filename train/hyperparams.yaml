@@ -40,6 +40,9 @@ bipeds/B2D7Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D5Link-Drop-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D7Link-Drop-v0: {total_timesteps: 600000, log_std_init: -2.8}
 bipeds/B2D3Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
+# plain PPO (600k steps) and the kickstart (400k) left B2D3Link's drop at 0 %: it is fine-tuned from the shipped
+# B2D3Link-Balance agent (--resume train/agents/B2D3Link-Balance-v0/model.zip), a curriculum from standing to landing
+bipeds/B2D3Link-Drop-v0: {total_timesteps: 400000}
 bipeds/BF2D3Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 # the walkers learn their gait between 300k and 1M steps
 bipeds/B2D5Link-Walk-v0: {total_timesteps: 1200000}
