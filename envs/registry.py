@@ -74,6 +74,12 @@ def deprecated_ids() -> dict[str, tuple[str, str, str, str]]:
     return out
 
 
+def current_id(env_id: str) -> str:
+    """The id that names ``env_id``'s environment now: a deprecated id's new one, else ``env_id``."""
+    renamed = deprecated_ids().get(env_id)
+    return renamed[2] if renamed else env_id
+
+
 def registered_ids() -> list[str]:
     """Every id of the suite, in table order."""
     return [env_id(body, task) for body, tasks in BODY_TASKS.items() for task in tasks]

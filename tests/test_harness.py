@@ -102,3 +102,19 @@ def test_comparison_gives_speed_error_and_energy_per_metre_for_walks_only():
                          {"speed_error": 0.04, "energy": 120.0, "distance": 4.0}]}
     assert economy_cells(walk) == "0.03 ± 0.01 | 25.0 ± 5.0"
     assert economy_cells({"episodes": [{"speed_error": None, "energy": 3.0, "distance": 0.0}]}) == "- | -"
+
+
+def test_a_deprecated_id_evaluates_its_current_ids_shipped_agent():
+    """``--policy ppo`` on a monoped's Incline-v0 (the drop onto a slope, now SlopeDrop-v0) said it had no
+    shipped agent, though the same environment has one under its current id."""
+    import warnings
+
+    from bipeds.train.agents import agent_dir
+    from bipeds.train.policies import policy_factory
+
+    assert agent_dir("bipeds/M2D3Link-Incline-v0") == agent_dir("bipeds/M2D3Link-SlopeDrop-v0")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        old = evaluate("bipeds/M2D3Link-Incline-v0", policy_factory("ppo"), [1000], progress=False)
+    new = evaluate("bipeds/M2D3Link-SlopeDrop-v0", policy_factory("ppo"), [1000], progress=False)
+    assert old["episodes"] == new["episodes"]

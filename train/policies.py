@@ -28,8 +28,10 @@ class NormalisedAgent:
 
     def check(self, env) -> "NormalisedAgent":
         """This agent, after refusing an ``env`` of another id, observation or action shape than it trained on."""
+        from bipeds.envs.registry import current_id
+
         env_id = env.spec.id
-        if self.env_id not in (None, env_id):
+        if self.env_id is not None and current_id(self.env_id) != current_id(env_id):  # a renamed id: one env
             raise ValueError(f"--policy: {self.path} is an agent for {self.env_id}, not for {env_id}")
         trained = self.model.observation_space.shape, self.model.action_space.shape
         given = env.observation_space.shape, env.action_space.shape
@@ -79,9 +81,10 @@ class ShippedAgent:
         from bipeds.train.agents import agent_dir, shipped_ids
 
         env_id = env.spec.id
-        if env_id not in shipped_ids():
+        path = agent_dir(env_id) / "model.zip"
+        if not path.exists():
             raise FileNotFoundError(f"--policy ppo: no shipped agent for {env_id}; shipped: {shipped_ids()}")
-        return load_agent(agent_dir(env_id) / "model.zip").check(env)
+        return load_agent(path).check(env)
 
 
 class SavedAgent:

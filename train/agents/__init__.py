@@ -18,8 +18,11 @@ AGENTS_DIR = Path(__file__).resolve().parent
 
 
 def agent_dir(env_id: str) -> Path:
-    """Where the shipped agent of ``env_id`` lives (it may not exist)."""
-    return AGENTS_DIR / env_id.split("/")[-1]
+    """Where the shipped agent of ``env_id`` lives (it may not exist); a deprecated id's is its current
+    id's, which makes the same environment (``Incline-v0``: ``SlopeDrop-v0``)."""
+    from bipeds.envs.registry import current_id
+
+    return AGENTS_DIR / current_id(env_id).split("/")[-1]
 
 
 def shipped_ids() -> list[str]:
