@@ -18,7 +18,7 @@ from bipeds.checks import checked_bool, checked_choice, checked_integer, checked
 from bipeds.console import quiet_client
 from bipeds.envs import posture
 from bipeds.envs.contact import CONTACT_MODELS, SpatialThesisPads, ThesisPads
-from bipeds.envs.registry import task_class, task_variant
+from bipeds.envs.registry import register_all, task_class, task_variant
 from bipeds.envs.tasks import lateral_offset
 from bipeds.envs.terrain import Terrain
 from bipeds.urdf.actuators import speed_envelope
@@ -54,6 +54,33 @@ def make_env(**kwargs) -> "BipedEnv":
     """The registered ids' entry point: a plain function, so that the env, not Gymnasium's ``make``,
     checks ``render_mode`` (``make`` string-handles it before the env sees it)."""
     return BipedEnv(**kwargs)
+
+
+def env_settings(env_id: str, kwargs: dict | None = None) -> tuple:
+    """Every keyword ``gymnasium.make(env_id, **kwargs)`` builds its env with, the env's and its task's
+    defaults filled in, as a sorted hashable tuple: equal settings make the same environment, so equal
+    settings and seeds give the same episodes (the report runs such a cell once)."""
+    import inspect
+
+    register_all()
+    chosen = {**gym.spec(env_id).kwargs, **(kwargs or {})}
+    settings = {}
+    for cls in (BipedEnv, *task_class(chosen["body"], chosen["task"]).__mro__):
+        if "__init__" in vars(cls):
+            for name, parameter in inspect.signature(vars(cls)["__init__"]).parameters.items():
+                if parameter.default is not inspect.Parameter.empty:
+                    settings.setdefault(name, parameter.default)
+    settings.update(chosen)
+    return (env_id, *sorted((name, _frozen(value)) for name, value in settings.items()))
+
+
+def _frozen(value):
+    """``value`` with its lists and dicts turned into tuples (hashable, equal where the values are)."""
+    if isinstance(value, dict):
+        return tuple(sorted((k, _frozen(v)) for k, v in value.items()))
+    if isinstance(value, (list, tuple)):
+        return tuple(_frozen(v) for v in value)
+    return value
 
 
 def make_deprecated_env(old_id: str, new_id: str, why: str, **kwargs) -> "BipedEnv":

@@ -72,6 +72,24 @@ def test_the_reports_media_in_two_workers_match_one(tmp_path, monkeypatch):
         assert (tmp_path / "workers-1" / name).read_bytes() == (tmp_path / "workers-2" / name).read_bytes()
 
 
+def test_the_filmed_episode_stands_for_its_table_cell(tmp_path, monkeypatch):
+    """The filmed named scenario is that scenario's one table episode: the table takes it from the film (no
+    second run), with the figures an unfilmed run gives."""
+    from bipeds.train import report
+
+    monkeypatch.setattr(report, "JOBS", [("m2d-2link", "drop"), ("b2d-5link", "balance")])
+    ran = []
+    real = report.run_jobs
+    monkeypatch.setattr(report, "run_jobs", lambda job, cells, *a: ran.extend(cells) or real(job, cells, *a))
+    filmed = report.write_reference_report(tmp_path / "filmed", episodes=2, workers=1, quick=True)
+    assert ("bipeds/M2D2Link-Drop-v0", (0,), {"scenario": "thesis"}) not in ran
+    unfilmed = report.write_reference_report(tmp_path / "unfilmed", episodes=2, media=False, workers=1, quick=True)
+    assert ("bipeds/M2D2Link-Drop-v0", (0,), {"scenario": "thesis"}) in ran
+    for name in ("M2D2Link-Drop-v0-thesis.json", "B2D5Link-Balance-v0-still.json", "M2D2Link-Drop-v0-random.json"):
+        assert (filmed.parent / "data" / name).read_text() == (unfilmed.parent / "data" / name).read_text()
+    assert filmed.read_text().split("## Balance gains")[0] == unfilmed.read_text().split("## Balance gains")[0]
+
+
 def test_the_comparison_in_two_workers_matches_one_and_names_the_ids_without_an_agent(tmp_path, monkeypatch):
     from bipeds.train import comparison
 
@@ -97,3 +115,26 @@ def test_worker_pools_end_without_leaking_semaphores():
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     assert "resource_tracker" not in run.stderr and "leaked" not in run.stderr
+
+
+def test_report_cells_asking_for_the_same_episodes_run_once(monkeypatch):
+    """The sweeps' default friction (mu 1.0) and downhill -5 deg cells repeated the main table's episodes
+    (28 cells, 560 episodes of the reference report); such a cell now takes the first one's result."""
+    from bipeds.envs.env import env_settings
+    from bipeds.train import report
+
+    assert env_settings("bipeds/M2D3Link-Drop-v0", {"mu": 1.0}) == env_settings("bipeds/M2D3Link-Drop-v0",
+                                                                                 {"scenario": "random"})
+    assert env_settings("bipeds/M2D3Link-Drop-v0", {"mu": 0.5}) != env_settings("bipeds/M2D3Link-Drop-v0", {})
+    assert env_settings("bipeds/B2D5Link-Walk-v0", {"speed_change": [3.0, 0.8]}) == env_settings(
+        "bipeds/B2D5Link-Walk-v0", {"speed_change": (3.0, 0.8)})
+    run = []
+    real = report.run_jobs
+    monkeypatch.setattr(report, "run_jobs", lambda job, cells, *a: run.extend(cells) or real(job, cells, *a))
+    cells = [("bipeds/M2D3Link-Drop-v0", (3, 4), {"scenario": "random"}), ("bipeds/M2D3Link-Drop-v0", (3, 4), {"mu": 1.0}),
+             ("bipeds/M2D3Link-Drop-v0", (3, 4), {"mu": 0.5}), ("bipeds/M2D3Link-Drop-v0", (3,), {"mu": 1.0})]
+    results = report.evaluate_cells(cells, 1, "test")
+    assert run == [cells[0], cells[2], cells[3]]
+    separate = [evaluate(eid, reference_policy, seeds, kwargs, progress=False) for eid, seeds, kwargs in cells]
+    assert all(_same(a, b) for a, b in zip(results, separate))
+    assert results[1]["env_kwargs"] == {"mu": 1.0} and results[1]["episodes"] is not results[0]["episodes"]

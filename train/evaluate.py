@@ -180,12 +180,17 @@ def _episodes(job: tuple) -> list[dict]:
         episodes = []
         for seed in tqdm(seeds, desc=env_id, leave=False) if progress else seeds:  # tqdm, even disabled, takes a lock
             metrics, _ = run_episode(env, policy, seed)
-            row = asdict(metrics)
-            row["return"] = row.pop("reward")
-            episodes.append(row)
+            episodes.append(episode_row(metrics))
     finally:
         env.close()
     return episodes
+
+
+def episode_row(metrics: "EpisodeMetrics") -> dict:
+    """An episode's entry in an evaluation's ``episodes`` (its metrics, the reward summed as ``return``)."""
+    row = asdict(metrics)
+    row["return"] = row.pop("reward")
+    return row
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:

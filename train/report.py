@@ -9,6 +9,7 @@ like Figs 6.1, 6.7 and 6.13.  Everything in the folder is generated.
 
 from __future__ import annotations
 
+import copy
 import json
 import platform
 import time
@@ -18,8 +19,9 @@ import numpy as np
 
 from bipeds.baselines import balance_gains, reference_policy
 from bipeds.baselines.biped_balance import one_foot_gains
+from bipeds.envs.env import env_settings
 from bipeds.envs.registry import BODY_TASKS, env_id, register_all, task_class
-from bipeds.train.evaluate import evaluate, save
+from bipeds.train.evaluate import episode_row, evaluate, save, summarise
 from bipeds.train.gait_report import gait_section
 from bipeds.train.parallel import run_jobs
 from bipeds.train.plots import episode_media
@@ -40,6 +42,7 @@ VARIANTS = {
             "stairs": (("random, up", {"direction": "up"}),)},
 }
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
+QUICK_FRAME_EVERY = 12  # in a quick report's GIFs (10 frames/s): the rendering is a third of a film's time
 RANDOM_EPISODES = 100  # uniform-random episodes per id (`bipeds eval --policy random` runs more)
 SWEEP_SEEDS = 20  # episodes per cell of every rate the report prints: one episode moves a cell by 5 %
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
@@ -157,22 +160,29 @@ def spatial_design_lines(body: str) -> list[str]:
     return lines
 
 
-def _media(eid: str, scenario: str, seed: int, out: Path) -> dict:
+def _media(eid: str, scenario: str, seed: int, out: Path, frame_every: int = FRAME_EVERY) -> dict:
     stem = eid.split("/")[1]
     metrics, (plot, strip, animation) = episode_media(
         eid, reference_policy, seed, out, stem, f"{eid} ({scenario}, seed {seed}): reference policy",
-        {"scenario": scenario}, FRAME_EVERY)
+        {"scenario": scenario}, frame_every)
     trace, hop = out / f"{stem}-trace.png", out / f"{stem}-hop.png"
     return {"plot": plot.name, "strip": strip.name, "gif": animation.name, "scenario": scenario,
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance,
-            "trace": trace.name if trace.exists() else None, "hop": hop.name if hop.exists() else None}
+            "trace": trace.name if trace.exists() else None, "hop": hop.name if hop.exists() else None,
+            "result": summarise(eid, {"scenario": scenario}, [episode_row(metrics)])}
 
 
 def _media_job(job: tuple) -> dict:
     """One id's filmed episode, its plots and GIF written into ``out``: a worker's job."""
-    eid, scenario, seed, out = job
+    eid, scenario, seed, out, frame_every = job
     register_all()
-    return _media(eid, scenario, seed, Path(out))
+    return _media(eid, scenario, seed, Path(out), frame_every)
+
+
+def _shot_key(cell: tuple) -> tuple | None:
+    """(id, seeds, scenario) of a reference cell that runs only its scenario (what a film can stand for)."""
+    eid, seeds, kwargs, *policy = cell
+    return None if policy or set(kwargs) != {"scenario"} else (eid, tuple(seeds), kwargs["scenario"])
 
 
 def sweep_speed(result: dict, key: str) -> str:
@@ -191,8 +201,17 @@ def _evaluate_cell(cell: tuple) -> dict:
 
 def evaluate_cells(cells: list[tuple], workers: int, desc: str, ray: str | None = None) -> list[dict]:
     """Every cell's result, in order, from ``workers`` processes or Ray tasks (:mod:`bipeds.train.parallel`);
-    the same for any number of them."""
-    return run_jobs(_evaluate_cell, cells, workers, ray, desc)
+    the same for any number of them.  A cell asking for the episodes of an earlier one (the same seeds, policy
+    and env settings, :func:`~bipeds.envs.env.env_settings`: a sweep's default friction is the main table's
+    drop) is run once, its result given under its own keywords."""
+    keys = [(env_settings(eid, kwargs), tuple(seeds), *policy) for eid, seeds, kwargs, *policy in cells]
+    first = {}
+    for k, key in enumerate(keys):
+        first.setdefault(key, k)
+    runs = sorted(set(first.values()))
+    results = dict(zip(runs, run_jobs(_evaluate_cell, [cells[k] for k in runs], workers, ray, desc)))
+    return [results[k] if first[key] == k else {**copy.deepcopy(results[first[key]]), "env_kwargs": cells[k][2]}
+            for k, key in enumerate(keys)]
 
 
 def _sweep_cells(seed: int) -> list[tuple[str, str, str, object, tuple]]:
@@ -289,15 +308,15 @@ def write_html(markdown_path: Path) -> Path:
     return path
 
 
-def _table_cells(seed: int, episodes: int) -> list[tuple[str, str, tuple]]:
-    """(id, scenario label, cell) of the main table: each id's random scenario (and a planar body's variants
-    of its task) over ``episodes`` seeds, each named scenario once."""
+def _table_cells(seed: int, episodes: int, variants: bool = True) -> list[tuple[str, str, tuple]]:
+    """(id, scenario label, cell) of the main table: each id's random scenario (and, with ``variants``, a
+    planar body's variants of its task) over ``episodes`` seeds, each named scenario once."""
     out = []
     for body, task in JOBS:
         eid = env_id(body, task)
         seeds = tuple(range(seed, seed + episodes))
         scenarios = [("random", {"scenario": "random"}, seeds)]
-        for label, variant in VARIANTS.get(body[:3], {}).get(task, ()):
+        for label, variant in VARIANTS.get(body[:3], {}).get(task, ()) if variants else ():
             scenarios.append((label, {"scenario": "random", **variant}, seeds))
         scenarios += [(name, {"scenario": name}, (seed,)) for name in named_scenarios(body, task)]
         out += [(eid, label, (eid, runs, kwargs)) for label, kwargs, runs in scenarios]
@@ -322,26 +341,31 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                            media: bool = True, workers: int = 1, ray: str | None = None, quick: bool = False) -> Path:
     """Evaluate the reference policy on every id and write ``out/README.md`` (episodes in ``workers``
     processes, or as Ray tasks on the cluster at ``ray``; the figures do not depend on where).  ``quick``:
-    the main table and the media only, a first look (no gait section, thesis ground model or sweeps)."""
+    a first look, each id's scenarios and its film (no task variants, gait section, thesis ground model or
+    sweeps)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
-    table = _table_cells(seed, episodes)
+    table = _table_cells(seed, episodes, variants=not quick)
     ground, sweeps, randoms = ([], [], []) if quick else (_ground_cells(seed, episodes), _sweep_cells(seed),
                                                          _random_cells(seed))
-    evaluated = evaluate_cells([c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps]
-                               + [c for _, c in randoms], workers, "reference report", ray)
+    frame_every = QUICK_FRAME_EVERY if quick else FRAME_EVERY
+    filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out), frame_every)
+              for body, task in JOBS] if media else []  # the thesis scenario where there is one
+    films = run_jobs(_media_job, filmed, workers, None, "media")  # here: a Ray task would write elsewhere
+    # a filmed named scenario is its table cell's one episode: the table takes it from the film
+    shot = {(eid, (seed,), scenario): film["result"] for (eid, scenario, *_), film in zip(filmed, films)}
+    cells = [c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps] + [c for _, c in randoms]
+    to_run = [c for c in cells if _shot_key(c) not in shot]
+    ran = iter(evaluate_cells(to_run, workers, "reference report", ray))
+    evaluated = [shot[_shot_key(c)] if _shot_key(c) in shot else next(ran) for c in cells]
     rows, media_rows, results = [], [], {}
     for (eid, label, (_, seeds, _)), result in zip(table, evaluated):
         stem = label.replace(", ", "-").replace(" ", "-")
         results[f"{eid}:{stem}"] = result
         save(result, out / "data" / f"{eid.split('/')[1]}-{stem}.json")
         rows.append(f"| `{eid}` | {label} | {len(seeds)} | {result_cells(result)} | {walk_cells(result)} |")
-    if media:  # in this machine's processes (a Ray task would write its files on another machine)
-        filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out))
-                  for body, task in JOBS]  # the thesis scenario where there is one
-        media_rows = [(eid, is_walk(body, task), m) for (eid, *_), (body, task), m in
-                      zip(filmed, JOBS, run_jobs(_media_job, filmed, workers, None, "media"))]
+    media_rows = [(eid, is_walk(body, task), m) for (eid, *_), (body, task), m in zip(filmed, JOBS, films)]
     thesis_pads = evaluated[len(table):len(table) + len(ground)]
 
     lines = [
