@@ -369,8 +369,8 @@ def _parser() -> Parser:
     report.add_argument("--seed", type=_at_least(0), default=0, help="first seed")
     report.add_argument("--no-media", action="store_true", help="skip plots and GIFs")
     report.add_argument("--quick", action="store_true",
-                        help=f"a first look in OUT/quick: {QUICK_EPISODES} episodes per id, no task variants, sweeps or "
-                             "comparison")
+                        help=f"a first look in OUT/quick: {QUICK_EPISODES} episodes of each id's random scenario, no "
+                             "task variants, sweeps or comparison")
     report.set_defaults(func=_report)
     return parser
 

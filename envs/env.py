@@ -57,9 +57,10 @@ def make_env(**kwargs) -> "BipedEnv":
 
 
 def env_settings(env_id: str, kwargs: dict | None = None) -> tuple:
-    """Every keyword ``gymnasium.make(env_id, **kwargs)`` builds its env with, the env's and its task's
-    defaults filled in, as a sorted hashable tuple: equal settings make the same environment, so equal
-    settings and seeds give the same episodes (the report runs such a cell once)."""
+    """The keywords ``gymnasium.make(env_id, **kwargs)`` builds its env with, filled in with the defaults the
+    env class and its task classes declare, as a sorted hashable tuple: equal settings make the same
+    environment, so equal settings and seeds give the same episodes (the report runs such a cell once).
+    A default of ``None`` stays ``None``: settings that only resolve to the same value count as unequal."""
     import inspect
 
     register_all()
@@ -75,12 +76,15 @@ def env_settings(env_id: str, kwargs: dict | None = None) -> tuple:
 
 
 def _frozen(value):
-    """``value`` with its lists and dicts turned into tuples (hashable, equal where the values are)."""
+    """``value`` hashable and typed: lists, tuples and arrays as tuples, dicts as sorted tuples, each plain
+    value beside its type (the env takes 1.0 where it refuses True, and 2 where it refuses 2.0)."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
     if isinstance(value, dict):
         return tuple(sorted((k, _frozen(v)) for k, v in value.items()))
     if isinstance(value, (list, tuple)):
         return tuple(_frozen(v) for v in value)
-    return value
+    return type(value).__name__, value
 
 
 def make_deprecated_env(old_id: str, new_id: str, why: str, **kwargs) -> "BipedEnv":
@@ -302,7 +306,6 @@ class BipedEnv(gym.Env):
             self._pads.reset()
             self._pads.measure()
         self.time = 0.0
-        self._balanced_steps = 0
         self._torques = np.zeros(len(self.body.torque_joints))
         self._reading = self.body.read(self.ground, self._pads)
         self._start_com = self._reading.com_3d.copy()

@@ -23,8 +23,7 @@ class GaitTracker:
 
     def __init__(self, pad_names: tuple[str, ...], legs: tuple[str, ...]):
         self.legs = legs
-        self._rows = [np.array([n.startswith(leg + "_") for n in pad_names]) for leg in legs]
-        self._pads_of = [np.flatnonzero(rows).tolist() for rows in self._rows]
+        self._pads_of = [[k for k, n in enumerate(pad_names) if n.startswith(leg + "_")] for leg in legs]
         self.reset()
 
     def reset(self) -> None:
@@ -41,9 +40,9 @@ class GaitTracker:
         """One step: each pad's contact flag and its position (m) along the walk."""
         contact = pad_contact.tolist()
         stance = [any(contact[i] for i in pads) for pads in self._pads_of]
-        for k, (leg, rows) in enumerate(zip(self.legs, self._rows)):
+        for k, (leg, pads) in enumerate(zip(self.legs, self._pads_of)):
             if stance[k] and not self._stance[k] and self._air_time[k] >= MIN_SWING:
-                self.touchdowns.append((time, leg, float(pad_along[rows].mean())))
+                self.touchdowns.append((time, leg, float(pad_along[pads].mean())))
                 self._step_figures = self._touchdown_figures()
             self._air_time[k] = 0.0 if stance[k] else self._air_time[k] + dt
         self._stance = stance

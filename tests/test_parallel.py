@@ -126,6 +126,8 @@ def test_report_cells_asking_for_the_same_episodes_run_once(monkeypatch):
     assert env_settings("bipeds/M2D3Link-Drop-v0", {"mu": 1.0}) == env_settings("bipeds/M2D3Link-Drop-v0",
                                                                                  {"scenario": "random"})
     assert env_settings("bipeds/M2D3Link-Drop-v0", {"mu": 0.5}) != env_settings("bipeds/M2D3Link-Drop-v0", {})
+    assert env_settings("bipeds/M2D3Link-Drop-v0", {"terminate_when_fallen": 1}) != env_settings(
+        "bipeds/M2D3Link-Drop-v0", {"terminate_when_fallen": True})  # the env refuses 1 there: not the same
     assert env_settings("bipeds/B2D5Link-Walk-v0", {"speed_change": [3.0, 0.8]}) == env_settings(
         "bipeds/B2D5Link-Walk-v0", {"speed_change": (3.0, 0.8)})
     run = []

@@ -6,7 +6,7 @@ import yaml
 
 from bipeds.train.evaluate import evaluate
 from bipeds.train.policies import load_agent
-from bipeds.train.training import best_run, load_config, train, train_seeds
+from bipeds.train.training import HYPERPARAMS, best_run, load_config, train, train_seeds
 
 SMOKE = {"total_timesteps": 256, "n_steps": 128, "batch_size": 64, "n_epochs": 2, "eval_freq": 128,
          "eval_episodes": 1, "checkpoint_freq": 128, "n_envs": 2}
@@ -77,14 +77,34 @@ def test_a_fine_tune_into_a_used_folder_starts_its_own_learning_curve(run_dir, t
 
     used = train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, overrides=SMOKE, progress=False)
     earlier = steps(used)
-    checkpoint = sorted((run_dir / "checkpoints").glob("ppo_*_steps.zip"))[-1]
+    checkpoint = max((run_dir / "checkpoints").glob("ppo_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1]))
     tuned = steps(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, resume=checkpoint, progress=False,
                         overrides={**SMOKE, "total_timesteps": 128}))
     assert earlier and tuned and min(map(int, tuned)) > max(map(int, earlier))  # its own rows alone
-    own = sorted((tmp_path / "checkpoints").glob("ppo_*_steps.zip"))[-1]
+    own = max((tmp_path / "checkpoints").glob("ppo_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1]))
     continued = steps(train("bipeds/M2D2Link-Balance-v0", seed=3, run_dir=tmp_path, resume=own, progress=False,
                             overrides={**SMOKE, "total_timesteps": 128}))
     assert continued[: len(tuned)] == tuned and len(continued) > len(tuned), (earlier, tuned, continued)
+
+
+def test_a_resumed_run_keeps_its_best_agent_until_one_evaluates_better(run_dir):
+    """A run resumed from its own checkpoint started its best-so-far afresh, so its first evaluation replaced
+    the best agent it had kept, however it scored."""
+    from bipeds.train.training import LearningCurve
+
+    kept = yaml.safe_load((run_dir / "best" / "selection.yaml").read_text())
+    assert LearningCurve(run_dir, 0.0).best == (kept["success_rate"], kept["return_mean"])
+
+
+def test_a_deprecated_ids_agent_ships_where_its_current_id_looks(run_dir, tmp_path):
+    from bipeds.train.agents import ship
+
+    target = ship(run_dir, "bipeds/M2D3Link-Incline-v0", agents=tmp_path)
+    assert target == tmp_path / "M2D3Link-SlopeDrop-v0"
+    table = yaml.safe_load(HYPERPARAMS.read_text())
+    table["bipeds/M2D3Link-SlopeDrop-v0"] = {"learning_rate": 1e-4}
+    (tmp_path / "hyperparams.yaml").write_text(yaml.safe_dump(table))
+    assert load_config("bipeds/M2D3Link-Incline-v0", tmp_path / "hyperparams.yaml")["learning_rate"] == 1e-4
 
 
 def test_config_merges_default_and_rejects_unknown_keys():

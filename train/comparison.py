@@ -94,10 +94,14 @@ def write_comparison(out: Path = Path("reports/comparison"), episodes: int = 20,
         curve = read_curve(agent_dir(eid) / "learning_curve.csv")
         steps = config["hyperparameters"]["total_timesteps"]
         shipped = config.get("shipped")
-        at = shipped["timesteps"] if isinstance(shipped, dict) else steps
+        # a fine-tune (--resume) counts on from the resumed agent's steps: its first evaluation is eval_freq on
+        start = int(curve["timesteps"][0]) - config["hyperparameters"]["eval_freq"] if config.get("resumed_from") and curve \
+            else 0
+        at = shipped["timesteps"] if isinstance(shipped, dict) else start + steps
         wall = next((w for t, w in zip(curve["timesteps"], curve["wall_time_s"]) if t >= at), float("nan"))
         success = shipped["success_rate"] if isinstance(shipped, dict) else float("nan")
-        budget.append(f"| `{eid}` | {steps:,} | {at:,} | {wall:.0f} | {success:.0%} | {config['seed']} | "
+        step = f"{at - start:,}" + (f" (after the resumed agent's {start:,})" if start else "")
+        budget.append(f"| `{eid}` | {steps:,} | {step} | {wall:.0f} | {success:.0%} | {config['seed']} | "
                       f"`{config['command']}` |")
         section = [f"### `{eid}`", ""]
         if curve:

@@ -341,8 +341,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                            media: bool = True, workers: int = 1, ray: str | None = None, quick: bool = False) -> Path:
     """Evaluate the reference policy on every id and write ``out/README.md`` (episodes in ``workers``
     processes, or as Ray tasks on the cluster at ``ray``; the figures do not depend on where).  ``quick``:
-    a first look, each id's scenarios and its film (no task variants, gait section, thesis ground model or
-    sweeps)."""
+    a first look: each id's scenarios (and with ``media`` its film), no task variants, gait section, thesis
+    ground model or sweeps."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
@@ -351,7 +351,7 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                                                          _random_cells(seed))
     frame_every = QUICK_FRAME_EVERY if quick else FRAME_EVERY
     filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out), frame_every)
-              for body, task in JOBS] if media else []  # the thesis scenario where there is one
+              for body, task in JOBS] if media else []  # the first named scenario where there is one
     films = run_jobs(_media_job, filmed, workers, None, "media")  # here: a Ray task would write elsewhere
     # a filmed named scenario is its table cell's one episode: the table takes it from the film
     shot = {(eid, (seed,), scenario): film["result"] for (eid, scenario, *_), film in zip(filmed, films)}

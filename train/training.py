@@ -23,6 +23,7 @@ import numpy as np
 import yaml
 from stable_baselines3.common.callbacks import BaseCallback
 
+from bipeds.envs.registry import current_id
 from bipeds.train import kickstart
 
 HYPERPARAMS = Path(__file__).resolve().parent / "hyperparams.yaml"
@@ -36,7 +37,7 @@ def load_config(env_id: str, path: Path = HYPERPARAMS, overrides: dict | None = 
     if not isinstance(table, dict) or "default" not in table:
         raise ValueError(f"{path}: a hyperparameter file needs a 'default' entry")
     config = copy.deepcopy(table["default"])
-    config.update(table.get(env_id) or {})
+    config.update(table.get(current_id(env_id)) or {})  # a deprecated id trains as its current id
     for key, value in (overrides or {}).items():
         if key not in config:
             raise ValueError(f"unknown hyperparameter {key!r}; known: {sorted(config)}")
@@ -60,7 +61,9 @@ class LearningCurve(BaseCallback):
     def __init__(self, run_dir: Path, started: float):
         super().__init__()
         self.path, self.best_dir, self.started = Path(run_dir) / "learning_curve.csv", Path(run_dir) / "best", started
-        self.best = (-1.0, -np.inf)
+        selection = self.best_dir / "selection.yaml"  # a resumed run's best so far
+        kept = yaml.safe_load(selection.read_text()) if selection.exists() else None
+        self.best = (kept["success_rate"], kept["return_mean"]) if kept else (-1.0, -np.inf)
         if not self.path.exists():
             with open(self.path, "w", newline="") as f:
                 csv.writer(f).writerow(["timesteps", "wall_time_s", "return_mean", "return_std", "success_rate"])
@@ -101,11 +104,12 @@ def train(env_id: str, seed: int = 0, run_dir: Path | None = None, overrides: di
     run_dir = Path(run_dir or Path("runs") / f"{env_id.split('/')[-1]}-seed{seed}")
     run_dir.mkdir(parents=True, exist_ok=True)
     if not (resume and Path(resume).resolve().is_relative_to(run_dir.resolve())):
-        # a new run, or a fine-tune from another run's checkpoint: the curve, best agent and kickstart record
-        # an earlier run left in this folder are not its own; a run resumed from its own checkpoint goes on
-        (run_dir / "learning_curve.csv").unlink(missing_ok=True)
-        (run_dir / "kickstart.yaml").unlink(missing_ok=True)
-        shutil.rmtree(run_dir / "best", ignore_errors=True)
+        # a new run, or a fine-tune from another run's checkpoint: what an earlier run left in this folder is
+        # not its own; a run resumed from its own checkpoint goes on with its curve and best agent
+        for name in ("learning_curve.csv", "kickstart.yaml", "evaluations.npz"):
+            (run_dir / name).unlink(missing_ok=True)
+        for name in ("best", "checkpoints", "tb"):
+            shutil.rmtree(run_dir / name, ignore_errors=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(
         {"env_id": env_id, "seed": seed, "command": command, "resumed_from": str(resume) if resume else None,
          "hyperparameters": config}, sort_keys=False))

@@ -32,7 +32,9 @@ def shipped_ids() -> list[str]:
 
 def ship(run_dir: Path, env_id: str, agents: Path = AGENTS_DIR) -> Path:
     """Copy a finished run's best agent (else its final one) into the shipped agents."""
-    run_dir, target = Path(run_dir), Path(agents) / env_id.split("/")[-1]
+    from bipeds.envs.registry import current_id
+
+    run_dir, target = Path(run_dir), Path(agents) / current_id(env_id).split("/")[-1]  # where agent_dir looks
     source = run_dir / "best" if (run_dir / "best" / "model.zip").exists() else run_dir
     target.mkdir(parents=True, exist_ok=True)
     for name in ("model.zip", "vecnormalize.pkl"):
