@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import inspect
 import math
 import os
 import sys
@@ -61,8 +62,6 @@ def env_settings(env_id: str, kwargs: dict | None = None) -> tuple:
     env class and its task classes declare, as a sorted hashable tuple: equal settings make the same
     environment, so equal settings and seeds give the same episodes (the report runs such a cell once).
     A default of ``None`` stays ``None``: settings that only resolve to the same value count as unequal."""
-    import inspect
-
     register_all()
     chosen = {**gym.spec(env_id).kwargs, **(kwargs or {})}
     settings = {}

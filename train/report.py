@@ -179,12 +179,6 @@ def _media_job(job: tuple) -> dict:
     return _media(eid, scenario, seed, Path(out), frame_every)
 
 
-def _shot_key(cell: tuple) -> tuple | None:
-    """(id, seeds, scenario) of a reference cell that runs only its scenario (what a film can stand for)."""
-    eid, seeds, kwargs, *policy = cell
-    return None if policy or set(kwargs) != {"scenario"} else (eid, tuple(seeds), kwargs["scenario"])
-
-
 def sweep_speed(result: dict, key: str) -> str:
     """`` (0.93)``: the mean judged speed in a commanded-speed cell; empty in other sweeps."""
     speeds = [e["walking_speed"] for e in result["episodes"] if e.get("walking_speed") is not None]
@@ -199,19 +193,29 @@ def _evaluate_cell(cell: tuple) -> dict:
     return evaluate(eid, policy_factory(policy[0]) if policy else reference_policy, seeds, kwargs, progress=False)
 
 
-def evaluate_cells(cells: list[tuple], workers: int, desc: str, ray: str | None = None) -> list[dict]:
+def evaluate_cells(cells: list[tuple], workers: int, desc: str, ray: str | None = None,
+                   known: dict | None = None) -> list[dict]:
     """Every cell's result, in order, from ``workers`` processes or Ray tasks (:mod:`bipeds.train.parallel`);
-    the same for any number of them.  A cell asking for the episodes of an earlier one (the same seeds, policy
-    and env settings, :func:`~bipeds.envs.env.env_settings`: a sweep's default friction is the main table's
-    drop) is run once, its result given under its own keywords."""
-    keys = [(env_settings(eid, kwargs), tuple(seeds), *policy) for eid, seeds, kwargs, *policy in cells]
+    the same for any number of them.  A cell asking for episodes already had (:func:`cell_key`: the same
+    seeds, policy and env settings) is not run again: an earlier cell's (a sweep's default friction is the
+    main table's drop) or one of ``known`` (results by cell key: the films) is given under its own keywords."""
+    had = dict(known or {})
+    keys = [cell_key(cell) for cell in cells]
     first = {}
     for k, key in enumerate(keys):
         first.setdefault(key, k)
-    runs = sorted(set(first.values()))
-    results = dict(zip(runs, run_jobs(_evaluate_cell, [cells[k] for k in runs], workers, ray, desc)))
-    return [results[k] if first[key] == k else {**copy.deepcopy(results[first[key]]), "env_kwargs": cells[k][2]}
+    runs = {k for k, key in enumerate(keys) if key not in had and first[key] == k}
+    had.update(zip((keys[k] for k in sorted(runs)),
+                   run_jobs(_evaluate_cell, [cells[k] for k in sorted(runs)], workers, ray, desc)))
+    return [had[key] if k in runs else {**copy.deepcopy(had[key]), "env_kwargs": cells[k][2]}
             for k, key in enumerate(keys)]
+
+
+def cell_key(cell: tuple) -> tuple:
+    """What a cell's episodes depend on: its env settings (:func:`~bipeds.envs.env.env_settings`), seeds and
+    policy."""
+    eid, seeds, kwargs, *policy = cell
+    return env_settings(eid, kwargs), tuple(seeds), *policy
 
 
 def _sweep_cells(seed: int) -> list[tuple[str, str, str, object, tuple]]:
@@ -353,12 +357,11 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out), frame_every)
               for body, task in JOBS] if media else []  # the first named scenario where there is one
     films = run_jobs(_media_job, filmed, workers, None, "media")  # here: a Ray task would write elsewhere
-    # a filmed named scenario is its table cell's one episode: the table takes it from the film
-    shot = {(eid, (seed,), scenario): film["result"] for (eid, scenario, *_), film in zip(filmed, films)}
-    cells = [c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps] + [c for _, c in randoms]
-    to_run = [c for c in cells if _shot_key(c) not in shot]
-    ran = iter(evaluate_cells(to_run, workers, "reference report", ray))
-    evaluated = [shot[_shot_key(c)] if _shot_key(c) in shot else next(ran) for c in cells]
+    # a film is one episode of its scenario at the first seed: the cell of that episode alone takes it
+    shot = {cell_key((eid, (seed,), {"scenario": scenario})): film["result"]
+            for (eid, scenario, *_), film in zip(filmed, films)}
+    evaluated = evaluate_cells([c for *_, c in table] + [c for *_, c in ground] + [c for *_, c in sweeps]
+                               + [c for _, c in randoms], workers, "reference report", ray, known=shot)
     rows, media_rows, results = [], [], {}
     for (eid, label, (_, seeds, _)), result in zip(table, evaluated):
         stem = label.replace(", ", "-").replace(" ", "-")
