@@ -249,10 +249,14 @@ def test_a_fall_terminates_and_the_time_limit_truncates():
 
 
 @pytest.mark.parametrize("env_id", ["bipeds/M2D3Link-Balance-v0", "bipeds/M2D4Link-Drop-v0", "bipeds/B2D5Link-Walk-v0",
-                                    "bipeds/B2D7Link-Balance-v0"])
+                                    "bipeds/B2D7Link-Balance-v0", "bipeds/M3D3Link-Balance-v0",
+                                    "bipeds/B3D3Link10DOF-Balance-v0", "bipeds/B3D5Link-Balance-v0",
+                                    "bipeds/B3D7Link-Drop-v0"])
 def test_full_scale_random_actions_topple_the_body_without_a_blow_up(env_id):
     """Issue 21: uniform actions in [-1, 1] flail the limbs and the body falls; no episode ends as a
-    physics blow-up, and the median one lasts the 0.3 s a standing body takes to topple."""
+    physics blow-up, and the median one lasts the 0.3 s a standing body takes to topple.  The spatial
+    bodies' joints stop at their ranges of motion (``bipeds.urdf.joint_ranges``): unlimited, 7, 19, 16
+    and 12 of these four's 20 episodes blew up (median 0.17-0.23 s), a swung-out leg spinning about its axis."""
     env = gym.make(env_id)
     try:
         durations = []

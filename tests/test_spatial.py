@@ -310,3 +310,35 @@ def test_the_follow_camera_keeps_the_body_in_frame(env_id, column):
         columns.append(np.flatnonzero(mask.any(axis=0)).mean())
     env.close()
     assert abs(columns[0] - columns[1]) < 0.05 * base.width
+
+
+@pytest.mark.parametrize("env_id, kwargs, seed", [
+    ("bipeds/B3D7Link-Walk-v0", {}, 0),
+    ("bipeds/B3D5Link-Drop-v0", {"vy_range": (0.0, 0.0), "reset_noise_scale": 0.02}, 0),
+    ("bipeds/M3D2Link-Drop-v0", {"vx_range": (0.0, 0.0), "vy_range": (0.3, 0.3), "reset_noise_scale": 0.0}, 0),
+    ("bipeds/B3D10Link-Balance-v0", {}, 0),
+])
+def test_the_reference_moves_inside_the_joints_ranges_of_motion(env_id, kwargs, seed):
+    """The joint limits (``bipeds.urdf.joint_ranges``) stop flailing limbs, not the reference: its successful
+    episodes keep every joint a margin short of its stop."""
+    from bipeds.urdf.joint_ranges import RANGE_OF_MOTION
+
+    env = gym.make(env_id, **kwargs)
+    base = env.unwrapped
+    roles = {joint.name: joint.role for joint in base.body.model.joints}
+    names = [name for name, revolute in zip(base.body.joint_names, base.body.revolute_mask) if revolute]
+    half = np.array([RANGE_OF_MOTION[roles[name]] for name in names])
+    policy = reference_policy(env)
+    try:
+        obs, info = env.reset(seed=seed)
+        widest = np.zeros(len(names))
+        done = False
+        while not done:
+            obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+            done = terminated or truncated
+            q = base._reading.q[7:][base.body.revolute_mask]
+            widest = np.maximum(widest, np.abs(q))
+        assert info["is_success"]
+        assert (widest < half - 0.1).all(), dict(zip(names, widest.round(2)))
+    finally:
+        env.close()

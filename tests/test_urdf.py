@@ -7,7 +7,7 @@ import pybullet as p
 import pytest
 from pybullet_utils import bullet_client
 
-from bipeds.urdf.bodies import BODIES, all_parameter_sets
+from bipeds.urdf.bodies import BODIES, RECORDS, all_parameter_sets
 from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import GRAVITY, PAD_STIFFNESS, BodyParameters
 
@@ -113,3 +113,32 @@ def test_every_shipped_urdf_parses_in_yourdfpy(name):
     assert sorted(robot.link_map) == sorted(link.get("name") for link in root.findall("link"))
     assert sorted(robot.joint_map) == sorted(joint.get("name") for joint in root.findall("joint"))
     assert robot.validate()
+
+
+@pytest.mark.parametrize("key", sorted(RECORDS))
+def test_spatial_joints_stop_at_their_range_of_motion_and_planar_ones_turn_freely(key):
+    """PyBullet reads each spatial joint's range of motion (``bipeds.urdf.joint_ranges``) from the URDF; the
+    planar bodies keep the thesis' unlimited joints."""
+    from bipeds.urdf.joint_ranges import EXTENSION_LIMIT, RANGE_OF_MOTION
+    from bipeds.urdf.record import model_of
+
+    params = RECORDS[key].parameters
+    model = model_of(params)
+    roles = {joint.name: joint.role for joint in model.joints}
+    client = bullet_client.BulletClient(p.DIRECT)
+    try:
+        robot = client.loadURDF(str(urdf_path(params.name)), flags=p.URDF_USE_INERTIA_FROM_FILE)
+        for j in range(client.getNumJoints(robot)):
+            info = client.getJointInfo(robot, j)
+            name, kind, lower, upper = info[1].decode(), info[2], info[8], info[9]
+            if kind == p.JOINT_FIXED or name.startswith("root_"):
+                continue
+            if model.mount != "floating":
+                assert kind == p.JOINT_PRISMATIC or lower > upper, (name, lower, upper)  # PyBullet: no limit
+            elif kind == p.JOINT_REVOLUTE:
+                half = RANGE_OF_MOTION[roles[name]]
+                assert (lower, upper) == pytest.approx((-half, half)), name
+            else:
+                assert (lower, upper) == pytest.approx((-EXTENSION_LIMIT, EXTENSION_LIMIT)), name
+    finally:
+        client.disconnect()

@@ -23,11 +23,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="waist" type="continuous">
+  <joint name="waist" type="revolute">
     <parent link="pelvis"/>
     <child link="waist_frame"/>
     <origin xyz="0 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="torso">
@@ -46,11 +47,12 @@
       <geometry><cylinder radius="0.015" length="2"/></geometry>
     </collision>
   </link>
-  <joint name="sagittal_waist" type="continuous">
+  <joint name="sagittal_waist" type="revolute">
     <parent link="waist_frame"/>
     <child link="torso"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_hip_frame">
@@ -59,11 +61,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="right_hip" type="continuous">
+  <joint name="right_hip" type="revolute">
     <parent link="pelvis"/>
     <child link="right_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_thigh">
@@ -82,11 +85,12 @@
       <geometry><cylinder radius="0.015" length="0.5"/></geometry>
     </collision>
   </link>
-  <joint name="right_frontal_hip" type="continuous">
+  <joint name="right_frontal_hip" type="revolute">
     <parent link="right_hip_frame"/>
     <child link="right_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank">
@@ -105,11 +109,12 @@
       <geometry><cylinder radius="0.015" length="0.38"/></geometry>
     </collision>
   </link>
-  <joint name="right_knee" type="continuous">
+  <joint name="right_knee" type="revolute">
     <parent link="right_thigh"/>
     <child link="right_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_ankle_frame">
@@ -118,11 +123,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="right_ankle" type="continuous">
+  <joint name="right_ankle" type="revolute">
     <parent link="right_shank"/>
     <child link="right_ankle_frame"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_foot">
@@ -137,11 +143,12 @@
       <material name="right_foot_colour"><color rgba="0.8 0.55 0.25 1"/></material>
     </visual>
   </link>
-  <joint name="right_frontal_ankle" type="continuous">
+  <joint name="right_frontal_ankle" type="revolute">
     <parent link="right_ankle_frame"/>
     <child link="right_foot"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
     <dynamics damping="0.05" friction="0"/>
   </joint>
   <link name="left_hip_frame">
@@ -150,11 +157,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="left_hip" type="continuous">
+  <joint name="left_hip" type="revolute">
     <parent link="pelvis"/>
     <child link="left_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_thigh">
@@ -173,11 +181,12 @@
       <geometry><cylinder radius="0.015" length="0.5"/></geometry>
     </collision>
   </link>
-  <joint name="left_frontal_hip" type="continuous">
+  <joint name="left_frontal_hip" type="revolute">
     <parent link="left_hip_frame"/>
     <child link="left_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank">
@@ -196,11 +205,12 @@
       <geometry><cylinder radius="0.015" length="0.38"/></geometry>
     </collision>
   </link>
-  <joint name="left_knee" type="continuous">
+  <joint name="left_knee" type="revolute">
     <parent link="left_thigh"/>
     <child link="left_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_ankle_frame">
@@ -209,11 +219,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="left_ankle" type="continuous">
+  <joint name="left_ankle" type="revolute">
     <parent link="left_shank"/>
     <child link="left_ankle_frame"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_foot">
@@ -228,11 +239,12 @@
       <material name="left_foot_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
   </link>
-  <joint name="left_frontal_ankle" type="continuous">
+  <joint name="left_frontal_ankle" type="revolute">
     <parent link="left_ankle_frame"/>
     <child link="left_foot"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
     <dynamics damping="0.05" friction="0"/>
   </joint>
   <link name="left_shoulder_frame">
@@ -241,11 +253,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="left_shoulder" type="continuous">
+  <joint name="left_shoulder" type="revolute">
     <parent link="torso"/>
     <child link="left_shoulder_frame"/>
     <origin xyz="1.5 0 0.2"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_arm">
@@ -264,11 +277,12 @@
       <geometry><cylinder radius="0.015" length="0.5"/></geometry>
     </collision>
   </link>
-  <joint name="left_frontal_shoulder" type="continuous">
+  <joint name="left_frontal_shoulder" type="revolute">
     <parent link="left_shoulder_frame"/>
     <child link="left_arm"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_arm_end">
@@ -288,11 +302,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="right_shoulder" type="continuous">
+  <joint name="right_shoulder" type="revolute">
     <parent link="torso"/>
     <child link="right_shoulder_frame"/>
     <origin xyz="1.5 0 -0.2"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_arm">
@@ -311,11 +326,12 @@
       <geometry><cylinder radius="0.015" length="0.5"/></geometry>
     </collision>
   </link>
-  <joint name="right_frontal_shoulder" type="continuous">
+  <joint name="right_frontal_shoulder" type="revolute">
     <parent link="right_shoulder_frame"/>
     <child link="right_arm"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_arm_end">

@@ -23,11 +23,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="left_hip" type="continuous">
+  <joint name="left_hip" type="revolute">
     <parent link="torso"/>
     <child link="left_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
   </joint>
   <link name="left_leg">
     <inertial>
@@ -45,11 +46,12 @@
       <geometry><cylinder radius="0.015" length="0.18"/></geometry>
     </collision>
   </link>
-  <joint name="left_frontal_hip" type="continuous">
+  <joint name="left_frontal_hip" type="revolute">
     <parent link="left_hip_frame"/>
     <child link="left_leg"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
   </joint>
   <link name="left_leg_end">
     <inertial>
@@ -74,7 +76,7 @@
     <child link="left_extension"/>
     <origin xyz="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1000" upper="1000" effort="0" velocity="1000"/>
+    <limit lower="-0.3" upper="0.3" effort="0" velocity="1000"/>
   </joint>
   <link name="right_hip_frame">
     <inertial>
@@ -82,11 +84,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="right_hip" type="continuous">
+  <joint name="right_hip" type="revolute">
     <parent link="torso"/>
     <child link="right_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
   </joint>
   <link name="right_leg">
     <inertial>
@@ -104,11 +107,12 @@
       <geometry><cylinder radius="0.015" length="0.18"/></geometry>
     </collision>
   </link>
-  <joint name="right_frontal_hip" type="continuous">
+  <joint name="right_frontal_hip" type="revolute">
     <parent link="right_hip_frame"/>
     <child link="right_leg"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
   </joint>
   <link name="right_leg_end">
     <inertial>
@@ -133,7 +137,7 @@
     <child link="right_extension"/>
     <origin xyz="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1000" upper="1000" effort="0" velocity="1000"/>
+    <limit lower="-0.3" upper="0.3" effort="0" velocity="1000"/>
   </joint>
   <link name="left_foot_pad">
     <inertial>

@@ -33,11 +33,12 @@
       <geometry><cylinder radius="0.015" length="0.18"/></geometry>
     </collision>
   </link>
-  <joint name="left_hip" type="continuous">
+  <joint name="left_hip" type="revolute">
     <parent link="torso"/>
     <child link="left_leg"/>
     <origin xyz="0 0.3 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
   </joint>
   <link name="left_leg_end">
     <inertial>
@@ -62,7 +63,7 @@
     <child link="left_extension"/>
     <origin xyz="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1000" upper="1000" effort="0" velocity="1000"/>
+    <limit lower="-0.3" upper="0.3" effort="0" velocity="1000"/>
   </joint>
   <link name="right_leg">
     <inertial>
@@ -80,11 +81,12 @@
       <geometry><cylinder radius="0.015" length="0.18"/></geometry>
     </collision>
   </link>
-  <joint name="right_hip" type="continuous">
+  <joint name="right_hip" type="revolute">
     <parent link="torso"/>
     <child link="right_leg"/>
     <origin xyz="0 -0.3 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
   </joint>
   <link name="right_leg_end">
     <inertial>
@@ -109,7 +111,7 @@
     <child link="right_extension"/>
     <origin xyz="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1000" upper="1000" effort="0" velocity="1000"/>
+    <limit lower="-0.3" upper="0.3" effort="0" velocity="1000"/>
   </joint>
   <link name="left_foot_pad">
     <inertial>

@@ -23,11 +23,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="left_hip" type="continuous">
+  <joint name="left_hip" type="revolute">
     <parent link="torso"/>
     <child link="left_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_thigh">
@@ -46,11 +47,12 @@
       <geometry><cylinder radius="0.015" length="0.5"/></geometry>
     </collision>
   </link>
-  <joint name="left_frontal_hip" type="continuous">
+  <joint name="left_frontal_hip" type="revolute">
     <parent link="left_hip_frame"/>
     <child link="left_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank">
@@ -69,11 +71,12 @@
       <geometry><cylinder radius="0.015" length="0.38"/></geometry>
     </collision>
   </link>
-  <joint name="left_knee" type="continuous">
+  <joint name="left_knee" type="revolute">
     <parent link="left_thigh"/>
     <child link="left_shank"/>
     <origin xyz="0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank_end">
@@ -93,11 +96,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="right_hip" type="continuous">
+  <joint name="right_hip" type="revolute">
     <parent link="torso"/>
     <child link="right_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_thigh">
@@ -116,11 +120,12 @@
       <geometry><cylinder radius="0.015" length="0.5"/></geometry>
     </collision>
   </link>
-  <joint name="right_frontal_hip" type="continuous">
+  <joint name="right_frontal_hip" type="revolute">
     <parent link="right_hip_frame"/>
     <child link="right_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank">
@@ -139,11 +144,12 @@
       <geometry><cylinder radius="0.015" length="0.38"/></geometry>
     </collision>
   </link>
-  <joint name="right_knee" type="continuous">
+  <joint name="right_knee" type="revolute">
     <parent link="right_thigh"/>
     <child link="right_shank"/>
     <origin xyz="0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank_end">

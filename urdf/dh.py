@@ -29,6 +29,7 @@ import numpy as np
 
 from bipeds.checks import checked_mapping
 from bipeds.urdf.actuators import with_torque_limits
+from bipeds.urdf.joint_ranges import EXTENSION_LIMIT, joint_range
 from bipeds.urdf.model import BodyModel, Inertial, Joint, Link, Shape
 from bipeds.urdf.parameters import (ANKLE_MARGIN, BODY_COLOUR, COLLISION_MARGIN, DRAW_RADIUS, EXTENSION_MASS, EXTENSION_RANGE,
                                      FOOT_DROP, FOOT_HEEL, HIP_HALF_WIDTH, LINK_LENGTH_RANGE, LINK_MASS_RANGE, PAD_COLOUR, PAD_RADIUS,
@@ -215,9 +216,9 @@ class SpatialBody:
         spring = self.passive.get(row.joint)
         if spring:
             return Joint(row.joint, "revolute", parent, xyz, rpy, axis=(0.0, 0.0, 1.0), damping=spring[1],
-                         role=row.role, passive=True, stiffness=spring[0])
+                         role=row.role, passive=True, stiffness=spring[0], limits=joint_range(row.role))
         return Joint(row.joint, "revolute", parent, xyz, rpy, axis=(0.0, 0.0, 1.0), damping=self.damping,
-                     role=row.role, torque_driven=True)
+                     role=row.role, torque_driven=True, limits=joint_range(row.role))
 
     def _distal(self, name: str, children: dict) -> list[str]:
         """The frames hanging from ``name``, looking through frames between joints at one point."""
@@ -277,7 +278,8 @@ class SpatialBody:
         side, prefix = _side(end), _prefix(end)
         leg_axis = (1.0, 0.0, 0.0)  # an end frame continues its leg's x (a constant-theta row)
         inertial = Inertial(EXTENSION_MASS, (0.0, 0.0, 0.0), (1e-8, 0.0, 0.0, 1e-8, 0.0, 1e-8))
-        joint = Joint(f"{prefix}leg_extension", "prismatic", end, axis=leg_axis, role="extension")
+        joint = Joint(f"{prefix}leg_extension", "prismatic", end, axis=leg_axis, role="extension",
+                      limits=(-EXTENSION_LIMIT, EXTENSION_LIMIT))
         return [Link(f"{prefix}extension", inertial, joint=joint, role="extension", side=side)]
 
     def _pad(self, name: str, link: str, offset, zero: dict) -> Link:

@@ -23,11 +23,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="hip" type="continuous">
+  <joint name="hip" type="revolute">
     <parent link="torso"/>
     <child link="hip_frame"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
   </joint>
   <link name="leg">
     <inertial>
@@ -45,11 +46,12 @@
       <geometry><cylinder radius="0.015" length="0.68"/></geometry>
     </collision>
   </link>
-  <joint name="frontal_hip" type="continuous">
+  <joint name="frontal_hip" type="revolute">
     <parent link="hip_frame"/>
     <child link="leg"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
   </joint>
   <link name="leg_end">
     <inertial>
@@ -74,7 +76,7 @@
     <child link="extension"/>
     <origin xyz="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1000" upper="1000" effort="0" velocity="1000"/>
+    <limit lower="-0.3" upper="0.3" effort="0" velocity="1000"/>
   </joint>
   <link name="foot_pad">
     <inertial>

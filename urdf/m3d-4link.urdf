@@ -23,11 +23,12 @@
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
   </link>
-  <joint name="hip" type="continuous">
+  <joint name="hip" type="revolute">
     <parent link="torso"/>
     <child link="hip_frame"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="thigh">
@@ -46,11 +47,12 @@
       <geometry><cylinder radius="0.015" length="0.5"/></geometry>
     </collision>
   </link>
-  <joint name="frontal_hip" type="continuous">
+  <joint name="frontal_hip" type="revolute">
     <parent link="hip_frame"/>
     <child link="thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="shank">
@@ -69,11 +71,12 @@
       <geometry><cylinder radius="0.015" length="0.38"/></geometry>
     </collision>
   </link>
-  <joint name="knee" type="continuous">
+  <joint name="knee" type="revolute">
     <parent link="thigh"/>
     <child link="shank"/>
     <origin xyz="0.5 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="foot">
@@ -88,11 +91,12 @@
       <material name="foot_colour"><color rgba="0.35 0.45 0.75 1"/></material>
     </visual>
   </link>
-  <joint name="ankle" type="continuous">
+  <joint name="ankle" type="revolute">
     <parent link="shank"/>
     <child link="foot"/>
     <origin xyz="0.5 0 0"/>
     <axis xyz="0 0 1"/>
+    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="heel_pad">

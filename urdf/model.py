@@ -59,10 +59,12 @@ class Joint:
     """The joint that hangs a link from its ``parent``: its frame at ``xyz`` / ``rpy`` in the
     parent's frame, moving about (revolute) or along (prismatic) ``axis`` in its own frame.
 
-    ``kind``: ``"revolute"`` (unlimited: a URDF ``continuous`` joint), ``"prismatic"``,
-    ``"fixed"``.  ``role`` names what it is in the thesis (``sagittal_hip``, ``frontal_hip``,
-    ``knee``, ``ankle``, ``frontal_ankle``, ``waist``, ``extension``, ...); ``stiffness`` and
-    ``damping`` make it a passive spring-damper (4.2.4's frontal ankles) where ``passive``.
+    ``kind``: ``"revolute"``, ``"prismatic"``, ``"fixed"``; ``limits`` (lower, upper) in rad or m
+    from the joint's zero (a URDF ``revolute`` joint), ``None`` unlimited (``continuous``, or a
+    prismatic joint's ``PRISMATIC_LIMIT``).  ``role`` names what it is in the thesis
+    (``sagittal_hip``, ``frontal_hip``, ``knee``, ``ankle``, ``frontal_ankle``, ``waist``,
+    ``extension``, ...); ``stiffness`` and ``damping`` make it a passive spring-damper (4.2.4's
+    frontal ankles) where ``passive``.
     """
 
     name: str
@@ -77,6 +79,7 @@ class Joint:
     torque_limit: float = 0.0  # N m, derived by bipeds.urdf.actuators where torque_driven
     passive: bool = False
     stiffness: float = 0.0
+    limits: tuple[float, float] | None = None
 
     @property
     def movable(self) -> bool:
@@ -223,9 +226,12 @@ def _link(link: Link) -> str:
 
 
 def _joint(joint: Joint, child: str) -> str:
-    kind = "continuous" if joint.kind == "revolute" else joint.kind
+    kind = "continuous" if joint.kind == "revolute" and joint.limits is None else joint.kind
     axis = "" if joint.kind == "fixed" else f'\n    <axis xyz="{fmt(*joint.axis)}"/>'
-    limit = PRISMATIC_LIMIT if joint.kind == "prismatic" else ""
+    if joint.limits is not None:
+        limit = f'\n    <limit lower="{fmt(joint.limits[0])}" upper="{fmt(joint.limits[1])}" effort="0" velocity="1000"/>'
+    else:
+        limit = PRISMATIC_LIMIT if joint.kind == "prismatic" else ""
     dynamics = f'\n    <dynamics damping="{joint.damping:.9g}" friction="0"/>' if joint.damping else ""
     return (f'  <joint name="{joint.name}" type="{kind}">\n    <parent link="{joint.parent}"/>\n'
             f'    <child link="{child}"/>\n    {_origin(joint.xyz, joint.rpy, fmt_angle)}{axis}{limit}{dynamics}\n'
