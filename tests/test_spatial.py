@@ -73,7 +73,7 @@ def test_a_point_foot_resists_turning_about_the_ground_normal():
             client.stepSimulation()
         rates[lever] = client.getBaseVelocity(body)[1][2]
     free, held = rates.values()
-    assert 0.0 < held < 0.95 * free
+    assert free > 0.0 and abs(held) < 0.95 * free
     env.close()
 
 
@@ -340,5 +340,43 @@ def test_the_reference_moves_inside_the_joints_ranges_of_motion(env_id, kwargs, 
             widest = np.maximum(widest, np.abs(q))
         assert info["is_success"]
         assert (widest < half - 0.1).all(), dict(zip(names, widest.round(2)))
+    finally:
+        env.close()
+
+
+def test_a_start_pose_past_a_stop_starts_at_the_stop():
+    """Review: a 45 degree incline with reset noise 0.2 (seed 1) started b3d-7link's left ankle at 0.965 rad, past
+    its 0.9 stop, and it stayed there."""
+    from bipeds.urdf.joint_ranges import RANGE_OF_MOTION
+
+    env = gym.make("bipeds/B3D7Link-Incline-v0", slope_deg=45, reset_noise_scale=0.2)
+    try:
+        env.reset(seed=1)
+        base = env.unwrapped
+        ankles = [base.body.joint_names.index(n) for n in ("left_ankle", "right_ankle")]
+        assert np.abs(base._reading.q[7:][ankles]).max() <= RANGE_OF_MOTION["ankle"] + 1e-9
+    finally:
+        env.close()
+
+
+def test_a_kinematic_extension_stops_past_its_stroke():
+    """The env kept PyBullet's slide unlimited (+-1000 m) under the URDF's stop: an extension pushed off its
+    servo ran out 33 m; a failing drop's extension reached 59 m before the episode blew up."""
+    import pybullet as p
+
+    from bipeds.urdf.joint_ranges import EXTENSION_LIMIT
+
+    env = gym.make("bipeds/M3D2Link-Drop-v0")
+    try:
+        env.reset(seed=0)
+        base = env.unwrapped
+        client, body = base._client, base.body
+        joint = body.joint_index["leg_extension"]
+        client.setGravity(0.0, 0.0, 0.0)  # the dropped body stays in the air
+        client.setJointMotorControl2(body.id, joint, p.VELOCITY_CONTROL, force=0.0)
+        for _ in range(120):
+            client.setJointMotorControl2(body.id, joint, p.TORQUE_CONTROL, force=5.0)
+            client.stepSimulation()
+        assert client.getJointState(body.id, joint)[0] == pytest.approx(EXTENSION_LIMIT, abs=0.01)
     finally:
         env.close()

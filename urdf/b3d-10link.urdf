@@ -28,7 +28,7 @@
     <child link="waist_frame"/>
     <origin xyz="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
+    <limit lower="-0.6" upper="0.6" effort="58.86" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="torso">
@@ -52,7 +52,7 @@
     <child link="torso"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1" upper="1" effort="0" velocity="1000"/>
+    <limit lower="-1" upper="1" effort="58.86" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_hip_frame">
@@ -66,7 +66,7 @@
     <child link="right_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="147.002823" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_thigh">
@@ -90,7 +90,7 @@
     <child link="right_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="147.002823" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank">
@@ -114,7 +114,7 @@
     <child link="right_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="79.0195007" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_ankle_frame">
@@ -128,7 +128,7 @@
     <child link="right_ankle_frame"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
+    <limit lower="-0.9" upper="0.9" effort="29.2590449" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_foot">
@@ -162,7 +162,7 @@
     <child link="left_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="147.002823" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_thigh">
@@ -186,7 +186,7 @@
     <child link="left_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="147.002823" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank">
@@ -210,7 +210,7 @@
     <child link="left_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="79.0195007" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_ankle_frame">
@@ -224,7 +224,7 @@
     <child link="left_ankle_frame"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
+    <limit lower="-0.9" upper="0.9" effort="29.2590449" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_foot">
@@ -258,7 +258,7 @@
     <child link="left_shoulder_frame"/>
     <origin xyz="1.5 0 0.2"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="1.4715" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_arm">
@@ -282,7 +282,7 @@
     <child link="left_arm"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
+    <limit lower="-0.6" upper="0.6" effort="1.4715" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_arm_end">
@@ -307,7 +307,7 @@
     <child link="right_shoulder_frame"/>
     <origin xyz="1.5 0 -0.2"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="1.4715" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_arm">
@@ -331,7 +331,7 @@
     <child link="right_arm"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
+    <limit lower="-0.6" upper="0.6" effort="1.4715" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_arm_end">

@@ -28,7 +28,7 @@
     <child link="left_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="43.79184" velocity="1000"/>
   </joint>
   <link name="left_leg">
     <inertial>
@@ -51,7 +51,7 @@
     <child link="left_leg"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="43.79184" velocity="1000"/>
   </joint>
   <link name="left_leg_end">
     <inertial>
@@ -89,7 +89,7 @@
     <child link="right_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="43.79184" velocity="1000"/>
   </joint>
   <link name="right_leg">
     <inertial>
@@ -112,7 +112,7 @@
     <child link="right_leg"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="43.79184" velocity="1000"/>
   </joint>
   <link name="right_leg_end">
     <inertial>

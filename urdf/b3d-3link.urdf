@@ -38,7 +38,7 @@
     <child link="left_leg"/>
     <origin xyz="0 0.3 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="43.79184" velocity="1000"/>
   </joint>
   <link name="left_leg_end">
     <inertial>
@@ -86,7 +86,7 @@
     <child link="right_leg"/>
     <origin xyz="0 -0.3 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="43.79184" velocity="1000"/>
   </joint>
   <link name="right_leg_end">
     <inertial>

@@ -28,7 +28,7 @@
     <child link="left_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="115.3656" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_thigh">
@@ -52,7 +52,7 @@
     <child link="left_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="115.3656" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank">
@@ -76,7 +76,7 @@
     <child link="left_shank"/>
     <origin xyz="0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="56.5056" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank_end">
@@ -101,7 +101,7 @@
     <child link="right_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="115.3656" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_thigh">
@@ -125,7 +125,7 @@
     <child link="right_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="115.3656" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank">
@@ -149,7 +149,7 @@
     <child link="right_shank"/>
     <origin xyz="0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="56.5056" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank_end">

@@ -38,7 +38,7 @@
     <child link="torso"/>
     <origin xyz="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
+    <limit lower="-0.6" upper="0.6" effort="44.145" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_hip_frame">
@@ -52,7 +52,7 @@
     <child link="right_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="134.752588" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_thigh">
@@ -76,7 +76,7 @@
     <child link="right_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="134.752588" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank">
@@ -100,7 +100,7 @@
     <child link="right_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="72.4345423" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_ankle_frame">
@@ -114,7 +114,7 @@
     <child link="right_ankle_frame"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
+    <limit lower="-0.9" upper="0.9" effort="26.8207912" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_foot">
@@ -148,7 +148,7 @@
     <child link="left_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="134.752588" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_thigh">
@@ -172,7 +172,7 @@
     <child link="left_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="134.752588" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank">
@@ -196,7 +196,7 @@
     <child link="left_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="72.4345423" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_ankle_frame">
@@ -210,7 +210,7 @@
     <child link="left_ankle_frame"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
+    <limit lower="-0.9" upper="0.9" effort="26.8207912" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_foot">

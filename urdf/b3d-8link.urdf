@@ -38,7 +38,7 @@
     <child link="torso"/>
     <origin xyz="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.6" upper="0.6" effort="0" velocity="1000"/>
+    <limit lower="-0.6" upper="0.6" effort="44.145" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_hip_frame">
@@ -52,7 +52,7 @@
     <child link="right_hip_frame"/>
     <origin xyz="0 0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="134.596952" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_thigh">
@@ -76,7 +76,7 @@
     <child link="right_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="134.596952" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_shank">
@@ -100,7 +100,7 @@
     <child link="right_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="72.1445942" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="right_foot">
@@ -120,7 +120,7 @@
     <child link="right_foot"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
+    <limit lower="-0.9" upper="0.9" effort="26.0275699" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_hip_frame">
@@ -134,7 +134,7 @@
     <child link="left_hip_frame"/>
     <origin xyz="0 -0.1 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="134.596952" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_thigh">
@@ -158,7 +158,7 @@
     <child link="left_thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="134.596952" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_shank">
@@ -182,7 +182,7 @@
     <child link="left_shank"/>
     <origin xyz="-0.5 0 0" rpy="-1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="72.1445942" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_foot">
@@ -202,7 +202,7 @@
     <child link="left_foot"/>
     <origin xyz="-0.5 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="0.9" effort="0" velocity="1000"/>
+    <limit lower="-0.9" upper="0.9" effort="26.0275699" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="left_heel_pad">

@@ -213,12 +213,12 @@ class SpatialBody:
         xyz, rpy = tuple(T[:3, 3]), rpy_of(T[:3, :3])
         if row.variable is None:
             return Joint(f"{row.frame}_mount", "fixed", parent, xyz, rpy, role="frame")
-        spring = self.passive.get(row.joint)
+        spring, limits = self.passive.get(row.joint), joint_range(row.role)
         if spring:
             return Joint(row.joint, "revolute", parent, xyz, rpy, axis=(0.0, 0.0, 1.0), damping=spring[1],
-                         role=row.role, passive=True, stiffness=spring[0], limits=joint_range(row.role))
+                         role=row.role, passive=True, stiffness=spring[0], limits=limits)
         return Joint(row.joint, "revolute", parent, xyz, rpy, axis=(0.0, 0.0, 1.0), damping=self.damping,
-                     role=row.role, torque_driven=True, limits=joint_range(row.role))
+                     role=row.role, torque_driven=True, limits=limits)
 
     def _distal(self, name: str, children: dict) -> list[str]:
         """The frames hanging from ``name``, looking through frames between joints at one point."""

@@ -6,8 +6,9 @@ swings its leg out to a right angle, where the sagittal joint's axis runs along 
 then spins the thin rod about its own axis, and a light pelvis between two hips spins about its length, faster
 than PyBullet's step can follow (a physics blow-up within 0.05-0.25 s of random actions).  Each joint here
 stops at about a person's range of motion, taken symmetric because the thesis' joints bend both ways; the
-frontal joints stop well short of the right angle.  The reference policies' successful episodes stay a margin
-inside every range (``tests/test_spatial.py``).  The planar bodies keep the thesis' unlimited joints.
+frontal joints stop well short of the right angle.  The reference policies' successful episodes keep clear of
+the stops (``tests/test_spatial.py`` checks a walk, two drops and a balance); a start pose asked past a stop
+starts at it (``Body.set_state``).  The planar bodies keep the thesis' unlimited joints.
 """
 
 from __future__ import annotations

@@ -28,7 +28,7 @@
     <child link="hip_frame"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="87.96627" velocity="1000"/>
   </joint>
   <link name="leg">
     <inertial>
@@ -51,7 +51,7 @@
     <child link="leg"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="87.96627" velocity="1000"/>
   </joint>
   <link name="leg_end">
     <inertial>

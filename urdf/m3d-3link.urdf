@@ -28,7 +28,7 @@
     <child link="hip_frame"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 1.5707963267948966 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" effort="0" velocity="1000"/>
+    <limit lower="-1.6" upper="1.6" effort="86.5242" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="thigh">
@@ -52,7 +52,7 @@
     <child link="thigh"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.8" upper="0.8" effort="0" velocity="1000"/>
+    <limit lower="-0.8" upper="0.8" effort="86.5242" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="shank">
@@ -76,7 +76,7 @@
     <child link="shank"/>
     <origin xyz="0.5 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.4" upper="2.4" effort="0" velocity="1000"/>
+    <limit lower="-2.4" upper="2.4" effort="42.3792" velocity="1000"/>
     <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="shank_end">

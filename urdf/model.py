@@ -229,7 +229,8 @@ def _joint(joint: Joint, child: str) -> str:
     kind = "continuous" if joint.kind == "revolute" and joint.limits is None else joint.kind
     axis = "" if joint.kind == "fixed" else f'\n    <axis xyz="{fmt(*joint.axis)}"/>'
     if joint.limits is not None:
-        limit = f'\n    <limit lower="{fmt(joint.limits[0])}" upper="{fmt(joint.limits[1])}" effort="0" velocity="1000"/>'
+        limit = (f'\n    <limit lower="{fmt(joint.limits[0])}" upper="{fmt(joint.limits[1])}" '
+                 f'effort="{fmt(joint.torque_limit)}" velocity="1000"/>')
     else:
         limit = PRISMATIC_LIMIT if joint.kind == "prismatic" else ""
     dynamics = f'\n    <dynamics damping="{joint.damping:.9g}" friction="0"/>' if joint.damping else ""

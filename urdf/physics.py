@@ -82,7 +82,6 @@ class Body:
 
         # actuated joints in the link table's order: torque-driven revolutes, then the extensions' servos
         spec = {j.name: j for j in self.model.joints}
-        spec = {j.name: j for j in self.model.joints}
         actuated = [j for j in self.model.body_joints if j.role == "extension" or (j.torque_driven and not j.passive)]
         self.torque_joint_names = tuple(j.name for j in actuated if j.role != "extension")
         self.servo_joint_names = tuple(j.name for j in actuated if j.role == "extension")
@@ -128,8 +127,10 @@ class Body:
         self._pad_row = {link: k for k, link in enumerate(self.pad_links)}
 
         client.setJointMotorControlArray(self.id, self.movable, p.VELOCITY_CONTROL, forces=[0.0] * len(self.movable))
-        for name in self.servo_joint_names:
-            client.changeDynamics(self.id, self.joint_index[name], jointLowerLimit=-1e3, jointUpperLimit=1e3)
+        # the joints' stops (a spatial body's ranges of motion); PyBullet reports lower > upper for a free joint
+        stops = np.array([(info[8], info[9]) for info in movable]).reshape(-1, 2)
+        self._stopped = stops[:, 0] <= stops[:, 1]
+        self._stops = stops[self._stopped].T
 
     def _planar_readings(self, params) -> None:
         """A planar body's thesis angles: each rigid link's absolute angle is its zero-pose angle plus
@@ -193,11 +194,15 @@ class Body:
         return self.kinematics.joint_vector(hip_x, hip_z, angles, extensions)
 
     def set_state(self, q: np.ndarray, qd: np.ndarray) -> None:
-        """Put the body at ``q`` moving at ``qd`` (a floating body's base first, see :class:`Reading`)."""
+        """Put the body at ``q`` moving at ``qd`` (a floating body's base first, see :class:`Reading`); a joint
+        asked past its stop starts at the stop (a start pose on a steep slope, with reset noise)."""
         if self.floating:
             self.client.resetBasePositionAndOrientation(self.id, [float(v) for v in q[:3]], [float(v) for v in q[3:7]])
             self.client.resetBaseVelocity(self.id, [float(v) for v in qd[:3]], [float(v) for v in qd[3:6]])
             q, qd = q[FREE_BASE_POSITIONS:], qd[FREE_BASE_VELOCITIES:]
+        if self._stopped.any():
+            q = np.array(q, dtype=float)
+            q[self._stopped] = np.clip(q[self._stopped], *self._stops)
         for joint, position, velocity in zip(self.movable, q, qd):
             self.client.resetJointState(self.id, joint, float(position), float(velocity))
 
