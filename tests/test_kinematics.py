@@ -11,6 +11,7 @@ import bipeds
 from bipeds.urdf.bodies import all_parameter_sets
 from bipeds.urdf.generate import urdf_path
 from bipeds.urdf.kinematics import PlanarKinematics, TreeKinematics
+from bipeds.urdf.parameters import EXTENSION_RANGE
 from bipeds.urdf.physics import Body
 from bipeds.urdf.record import model_of
 
@@ -85,6 +86,8 @@ def test_tree_kinematics_is_pybullets_in_3d_and_the_planar_kinematics_projected(
         body = Body(client, params, urdf_path(name))
         client.removeBody(robot)
         q = rng.uniform(-0.6, 0.6, len(kin.joint_names))
+        extensions = np.array(["extension" in n for n in body.joint_names], dtype=bool)
+        q[extensions] = rng.uniform(*EXTENSION_RANGE, int(extensions.sum()))  # a spatial slide stops at 0.3 m
         base = np.eye(4)
         if floating:
             base[:3, 3] = (0.3, -0.2, 1.5)
