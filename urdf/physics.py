@@ -128,9 +128,9 @@ class Body:
 
         client.setJointMotorControlArray(self.id, self.movable, p.VELOCITY_CONTROL, forces=[0.0] * len(self.movable))
         # the joints' stops (a spatial body's ranges of motion); PyBullet reports lower > upper for a free joint
-        stops = np.array([(info[8], info[9]) for info in movable]).reshape(-1, 2)
-        self._stopped = stops[:, 0] <= stops[:, 1]
-        self._stops = stops[self._stopped].T
+        lower, upper = np.array([(info[8], info[9]) for info in movable]).reshape(-1, 2).T
+        free = lower > upper
+        self._lower, self._upper = np.where(free, -np.inf, lower), np.where(free, np.inf, upper)
 
     def _planar_readings(self, params) -> None:
         """A planar body's thesis angles: each rigid link's absolute angle is its zero-pose angle plus
@@ -200,9 +200,7 @@ class Body:
             self.client.resetBasePositionAndOrientation(self.id, [float(v) for v in q[:3]], [float(v) for v in q[3:7]])
             self.client.resetBaseVelocity(self.id, [float(v) for v in qd[:3]], [float(v) for v in qd[3:6]])
             q, qd = q[FREE_BASE_POSITIONS:], qd[FREE_BASE_VELOCITIES:]
-        if self._stopped.any():
-            q = np.array(q, dtype=float)
-            q[self._stopped] = np.clip(q[self._stopped], *self._stops)
+        q = np.clip(q, self._lower, self._upper)
         for joint, position, velocity in zip(self.movable, q, qd):
             self.client.resetJointState(self.id, joint, float(position), float(velocity))
 
