@@ -13,7 +13,8 @@ def reference_policy(env):
     incline and stairs, a biped's virtual-leg (both feet) or one-foot LQR
     for drop and balance, the walking state machine for walk, incline
     and stairs, and a spatial body's sagittal and frontal
-    LQRs with its 5.6.2 landing in both planes."""
+    LQRs with its 5.6.2 landing in both planes (a spatial monoped's hop:
+    Raibert's controller in both planes)."""
     base = env.unwrapped
     if base.body.floating and record(base.params.key).sagittal_twin:
         from bipeds.baselines.sagittal_twin import SagittalTwinReference

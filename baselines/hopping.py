@@ -176,6 +176,14 @@ class HoppingReference:
             actions[k] = self._act(row, self._hops[k])
         return (actions if obs.ndim == 2 else actions[0]), state
 
+    def phase(self, row: int) -> HopState:
+        """Where environment ``row`` of the last batch is in its hop."""
+        return self._hops[row]
+
+    def stance_time(self, hop: HopState) -> float:
+        """The stance duration (s) a placement assumes: the last one measured, else the spring's half period."""
+        return hop.stance_duration if hop.stance_duration else math.pi / self.omega
+
     def _new_hop(self) -> HopState:
         return HopState(apex=HOP_HEIGHT * self.leg)
 
@@ -351,8 +359,7 @@ class HoppingReference:
     def _placement(self, q, cg, cg_velocity, hop: HopState) -> float:
         """The virtual leg's touchdown angle: the foot ``v T_s / 2 + K_v (v - v_d)`` ahead of the CG."""
         speed = float(cg_velocity[0])
-        stance = hop.stance_duration if hop.stance_duration else math.pi / self.omega
-        ahead = (speed * stance / 2.0 + self.speed_gain * (speed - hop.goal_speed)
+        ahead = (speed * self.stance_time(hop) / 2.0 + self.speed_gain * (speed - hop.goal_speed)
                  + DRIFT_GAIN * max(-MAX_DRIFT, min(MAX_DRIFT, hop.drift)))
         reach = (ahead + float(cg[0]) - float(q[0])) / self.touchdown_length
         return math.asin(max(-math.sin(MAX_LEG_ANGLE), min(math.sin(MAX_LEG_ANGLE), reach)))

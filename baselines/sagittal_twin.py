@@ -1,4 +1,4 @@
-"""A spatial body balanced by its planar twin's sagittal controller and its own frontal LQR (5.11, 6.4.1).
+"""A spatial body balanced, walked or hopped by its planar twin's sagittal controller and its own frontal one (5.11, 6.4.1).
 
 The thesis balanced b3d-3link with "the same sagittal plane controller as the
 3-link planar biped" and proposed sagittal and frontal controllers acting
@@ -26,6 +26,13 @@ independently (5.11).  Here:
   sagittal plane is the body's own heading: nothing turns the body back to the
   task's heading (the bodies walking so have no hip yaw joint), so a drift of
   heading goes uncorrected.
+* **Hopping** (m3d-2link): the twin's Raibert controller (:mod:`bipeds.baselines.hopping`)
+  in the vertical plane along the task's heading, and Raibert's placement and attitude
+  across it on the frontal hip (:mod:`bipeds.baselines.spatial_hopping`); both planes
+  stay on the task's heading, whatever the body's yaw, so that a turned body still
+  hops along the line (planes turning with the body fed its yaw back through the
+  sideways placement: at 0.5 m/s the heading swung up to 2.5 rad within 12 s).
+  After a ``stop_time`` the twin lands and the frontal LQR balances, as in a drop.
 """
 
 from __future__ import annotations
@@ -35,8 +42,10 @@ import math
 import numpy as np
 
 from bipeds.baselines.biped_balance import DoubleSupportReference
+from bipeds.baselines.hopping import HoppingReference
 from bipeds.baselines.monoped import MonopedReference
 from bipeds.baselines.spatial_balance import SpatialReference
+from bipeds.baselines.spatial_hopping import FrontalHopping
 from bipeds.baselines.spatial_walking import START_SHIFT_TIME, FrontalStepping
 from bipeds.baselines.walking import WalkingReference
 from bipeds.urdf.bodies import body_parameters, record
@@ -69,7 +78,12 @@ class SagittalTwinReference:
         driven = [j for j in model.body_joints if j.torque_driven]
         torque_names = tuple(j.name for j in driven)
         self._planar_limits = np.array([j.torque_limit for j in driven])
-        if base.task.walks:
+        hopping = base.task.reference == "hopping"
+        if hopping:
+            terrain = base.terrain
+            self.planar = HoppingReference(planar, names, torque_names, self._planar_limits, base.dt,
+                                           base.task.command, terrain.slope, base.task.stop_time)
+        elif base.task.walks:
             self.planar = WalkingReference(planar, names, torque_names, self._planar_limits, base.dt,
                                            base.task.command, base.terrain.stairs, start_time=START_SHIFT_TIME)
         else:
@@ -85,11 +99,15 @@ class SagittalTwinReference:
         self._base_com = np.asarray(base.body.model.links[0].inertial.com, float)
         self._rest = self.params.rest_rotation
         self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
-        self.frontal = self.stepping = None
+        self.frontal = self.stepping = self.hopping = None
         frontal = any(spec[n].role.startswith("frontal") for n in self.torque_joint_names)
-        if base.task.walks and any(spec[n].role == "frontal_hip" for n in self.torque_joint_names):
+        self._task_heading = getattr(base.task, "heading", 0.0)
+        if hopping:
+            self.hopping = FrontalHopping(self.params, self.torque_joint_names, base.dt, self.planar.speed_gain)
+        elif base.task.walks and any(spec[n].role == "frontal_hip" for n in self.torque_joint_names):
             self.stepping = FrontalStepping(self.params, self.torque_joint_names, base.dt)
-        elif frontal:
+        if frontal and self.stepping is None and (not hopping or base.task.stop_time is not None):
+            # the balance's frontal LQR, or a hop's after its stop (the twin's landing)
             self.frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
                                              self._limits, base.dt, frontal_only=True)
         self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if frontal else "")
@@ -155,7 +173,10 @@ class SagittalTwinReference:
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
         batch = observation.reshape(-1, observation.shape[-1])
-        headings = self.flight_headings(batch, episode_start)
+        if self.hopping is not None:
+            headings = [self._task_heading] * len(batch)
+        else:
+            headings = self.flight_headings(batch, episode_start)
         planar = np.array([self.projection(o, h) for o, h in zip(batch, headings)])
         planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)
         planar_actions = planar_actions.reshape(len(batch), -1)
@@ -163,11 +184,18 @@ class SagittalTwinReference:
         signs = np.array(list(self._sign.values()))
         if self.frontal is not None:
             self.frontal.start(len(batch), episode_start)
+        if self.hopping is not None:
+            self.hopping.start(len(batch), episode_start)
         actions = np.zeros((len(batch), len(self.torque_joint_names) + planar_actions.shape[1] - n), np.float32)
         for k, obs in enumerate(batch):
             torques = np.zeros(len(self.torque_joint_names))
             torques[self._sagittal_rows] = signs * planar_actions[k, :n] * self._planar_limits
-            if self.frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
+            hop = self.planar.phase(k) if self.hopping is not None else None
+            if hop is not None and hop.phase != "landing":
+                q, qd = obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd]
+                heading = self.heading(obs) if headings[k] is None else headings[k]
+                torques += self.hopping.torques(q, qd, heading, hop.phase == "flight", self.planar.stance_time(hop), k)
+            elif self.frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
                 torques += self.frontal.torques(obs, k)
             if self.stepping is not None:
                 phase = self.planar.phase(k)

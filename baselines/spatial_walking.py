@@ -104,8 +104,8 @@ class FrontalStepping:
             if abs(axes[name][0]) < 0.5:
                 raise ValueError(f"{name} turns about {np.round(axes[name], 3)} standing: a frontal hip turns "
                                  "about the body's forward axis")
-            carried = self._inertia(frames, lambda link: link.side != side, point, axes[name])
-            leg = self._inertia(frames, lambda link: link.side == side, point, axes[name])
+            carried = inertia_about(self.body.model, frames, lambda link: link.side != side, point, axes[name])
+            leg = inertia_about(self.body.model, frames, lambda link: link.side == side, point, axes[name])
             self.hips[side] = FrontalHip(
                 row, FREE_BASE_POSITIONS + names.index(name), FREE_BASE_VELOCITIES + names.index(name),
                 float(np.sign(axes[name][0])), child[name].name,
@@ -136,12 +136,10 @@ class FrontalStepping:
         across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
         if starting is not None and not swinging:
             return self._shift(q, qd, stance, across, starting, out)
-        up = body[:, 2]
-        roll = math.atan2(-float(up @ across), float(up[2]))  # leaning to the right of the heading
+        roll, roll_rate = frontal_angle(q, qd, self.params.rest_rotation, heading)
         if swinging:
             self._place(q, qd, "right" if stance == "left" else "left", across, roll, out)
         # the stance hip (in double support both) turns the body link upright against its leg
-        roll_rate = float(qd[3:6] @ np.array([math.cos(heading), math.sin(heading), 0.0]))
         legs = (stance,) if swinging else tuple(self.hips)
         for side in legs:
             hip = self.hips[side]
@@ -187,19 +185,29 @@ class FrontalStepping:
             out[hip.row] -= hip.sign * lean / len(self.hips)
         return out
 
-    def _inertia(self, frames, chosen, point: np.ndarray, axis: np.ndarray) -> float:
-        """The inertia (kg m^2) of the ``chosen`` links about ``axis`` through ``point``: at a hip's frontal
-        joint, its leg's (the swing servo's) or everything else's (what the stance leg carries)."""
-        axis = axis / np.linalg.norm(axis)
-        total = 0.0
-        for link in self.body.model.links:
-            if link.inertial is None or link.inertial.mass <= 0 or not chosen(link):
-                continue
-            R, origin = frames[link.name][:3, :3], frames[link.name][:3, 3]
-            offset = origin + R @ np.asarray(link.inertial.com) - point
-            across = offset - (offset @ axis) * axis
-            xx, xy, xz, yy, yz, zz = link.inertial.tensor
-            local = R.T @ axis
-            total += link.inertial.mass * float(across @ across) + float(
-                local @ np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]) @ local)
-        return total
+
+def frontal_angle(q: np.ndarray, qd: np.ndarray, rest_rotation: np.ndarray, heading: float) -> tuple[float, float]:
+    """The body link's roll (rad, leaning to the right of ``heading``) and its rate (rad/s)."""
+    body = quaternion_matrix(q[3:7]) @ rest_rotation.T
+    across = np.array([-math.sin(heading), math.cos(heading), 0.0])
+    up = body[:, 2]
+    return (math.atan2(-float(up @ across), float(up[2])),
+            float(qd[3:6] @ np.array([math.cos(heading), math.sin(heading), 0.0])))
+
+
+def inertia_about(model, frames, chosen, point: np.ndarray, axis: np.ndarray) -> float:
+    """The inertia (kg m^2) of ``model``'s ``chosen`` links (in ``frames``) about ``axis`` through ``point``:
+    at a frontal hip, its leg's (what a swing servo drives) or everything else's (what the stance leg carries)."""
+    axis = axis / np.linalg.norm(axis)
+    total = 0.0
+    for link in model.links:
+        if link.inertial is None or link.inertial.mass <= 0 or not chosen(link):
+            continue
+        R, origin = frames[link.name][:3, :3], frames[link.name][:3, 3]
+        offset = origin + R @ np.asarray(link.inertial.com) - point
+        across = offset - (offset @ axis) * axis
+        xx, xy, xz, yy, yz, zz = link.inertial.tensor
+        local = R.T @ axis
+        total += link.inertial.mass * float(across @ across) + float(
+            local @ np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]) @ local)
+    return total

@@ -1,4 +1,4 @@
-"""Hopping tasks of the planar monopeds: walk, incline and stairs by hopping.
+"""Hopping tasks of the monopeds: walk, incline and stairs by hopping.
 
 A one-legged body travels by hopping, as Raibert's machines (the thesis'
 ref [111]) did; the thesis' own monopeds only land and balance (6.1).  The
@@ -14,6 +14,10 @@ success on arrival), started standing on the foot, with these differences:
 * ``stop_time`` (s): from then on the command is to land and balance; the
   episode succeeds as a balance does (balanced and still for
   ``posture.SETTLE_TIME`` at the end, :mod:`bipeds.envs.posture`).
+
+A spatial monoped hops the way a spatial biped walks, along ``heading_deg``
+(:mod:`bipeds.envs.walking`); hopping in place it may stray ``IN_PLACE_RADIUS``
+in any direction.  It has no stairs task: the spatial terrain has no flights.
 
 ``info`` adds the hop figures of :class:`HopTracker`.
 """
@@ -62,16 +66,18 @@ class HopTracker:
         self._since_first = 0.0
         self._stance_time = 0.0
 
-    def update(self, time: float, dt: float, reading, ground_height) -> None:
+    def update(self, time: float, dt: float, reading, ground_height, x: float, pads_x: np.ndarray) -> None:
+        """One step: ``x`` is the centre of mass's position along the hop, ``pads_x`` the pads' (m)."""
         stance = bool(reading.pad_contact.any())
-        x, z = (float(v) for v in reading.com)
+        z = float(reading.com[1])
         if not stance:
-            self._apex = max(self._apex, z - ground_height(x))
+            self._apex = max(self._apex, z - ground_height(float(reading.com[0])))
         elif not self._stance and self._air_time >= MIN_FLIGHT:
             self.touchdowns.append((time, x))
             self._apexes.append(self._apex)
-            pad = reading.pad_positions[reading.pad_contact > 0.5].mean(axis=0)
-            self.touchdown_angle = math.atan2(float(pad[0]) - x, z - float(pad[1]))
+            touching = reading.pad_contact > 0.5
+            pad_x, pad_z = float(pads_x[touching].mean()), float(reading.pad_positions[touching, 1].mean())
+            self.touchdown_angle = math.atan2(pad_x - x, z - pad_z)
         if stance:
             self._apex = -math.inf
         self._air_time = 0.0 if stance else self._air_time + dt
@@ -108,7 +114,7 @@ class Hopping:
     stop_time: float | None = None
 
     def bind(self, params) -> None:
-        if params.legs:
+        if self._feet(params)[1]:
             raise ValueError(f"task {self.name!r} hops on one leg; {params.key} is a biped (use its walk)")
         self.gait = HopTracker()
 
@@ -125,18 +131,19 @@ class Hopping:
 
     def start(self, reading) -> None:
         super().start(reading)
-        self._in_place_since = None  # (time, x) where the present command of 0 began
+        self._in_place_since = None  # (time, position) where the present command of 0 began
         self._stray = 0.0
 
     def _track(self, reading, time, dt):
-        self.gait.update(time, dt, reading, self._ground_height)
-        x = float(reading.com[0])
+        self.gait.update(time, dt, reading, self._ground_height, self.along(reading), self.pads_along(reading))
+        # where the centre of mass is: along the hop, or on the ground's plane for a spatial body
+        where = reading.com_3d[:2] if self.spatial else reading.com[:1]
         if self.command(time) > 0 or self.stopping(time):
             self._in_place_since = None
         elif self._in_place_since is None:
-            self._in_place_since, self._stray = (time, x), 0.0
+            self._in_place_since, self._stray = (time, where.copy()), 0.0
         else:
-            self._stray = max(self._stray, abs(x - self._in_place_since[1]))
+            self._stray = max(self._stray, float(np.linalg.norm(where - self._in_place_since[1])))
 
     def measure(self, reading, state, time):
         return {**super().measure(reading, state, time), "stray": self._stray}
@@ -159,8 +166,9 @@ class Hop(Hopping, Walk):
     land and balance."""
 
     def __init__(self, scenario: str = "random", target_speed: float = 0.5, distance: float | None = None,
-                 speed_change=None, stop_time: float | None = None, reset_noise_scale: float = 0.01):
-        super().__init__(scenario, target_speed, distance, speed_change, reset_noise_scale)
+                 speed_change=None, stop_time: float | None = None, reset_noise_scale: float = 0.01,
+                 heading_deg: float | None = None):
+        super().__init__(scenario, target_speed, distance, speed_change, reset_noise_scale, heading_deg)
         self.stop_time = None if stop_time is None else checked_number("stop_time", stop_time, 0.0, self.duration)
 
 

@@ -105,16 +105,19 @@ class Walk(Task):
         return (cls.duration - STARTUP_TIME) * speed * (1 - SPEED_TOLERANCE)
 
     def bind(self, params) -> None:
-        if isinstance(params, BodyParameters):
-            self._spatial_keywords(params, heading_deg=self.heading_deg)
-            pads, legs = tuple(p.name for p in params.pads), params.legs
-        else:
-            sides = {link.name: link.side for link in model_of(params).pads}
-            pads, legs = tuple(sides), tuple(dict.fromkeys(side for side in sides.values() if side))
+        pads, legs = self._feet(params)
         if not legs:
             raise ValueError(f"task {self.name!r} needs a biped; {params.key} is a monoped")
-        self.spatial = not isinstance(params, BodyParameters)
         self.gait = GaitTracker(pads, legs)
+
+    def _feet(self, params) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        """The body's pad names and leg sides (none for a monoped); whether it walks in space (``spatial``)."""
+        self.spatial = not isinstance(params, BodyParameters)
+        if not self.spatial:
+            self._spatial_keywords(params, heading_deg=self.heading_deg)
+            return tuple(p.name for p in params.pads), params.legs
+        sides = {link.name: link.side for link in model_of(params).pads}
+        return tuple(sides), tuple(dict.fromkeys(side for side in sides.values() if side))
 
     def command(self, time: float) -> float:
         """The commanded forward speed (m/s) at ``time``."""

@@ -48,6 +48,32 @@ def test_the_2link_monoped_hops_in_place_for_20_s():
     assert max(apexes) - min(apexes) > 0.05  # it hops, it does not stand
 
 
+def test_the_spatial_2link_monoped_hops_in_place_for_20_s():
+    """Raibert's placement and attitude in both planes (bipeds.baselines.spatial_hopping)."""
+    info, infos = hop("m3d-2link", target_speed=0.0, seconds=20.0)
+    assert "termination_reason" not in info and info["time"] == pytest.approx(20.0)
+    start = np.asarray(infos[0]["com"][:2])
+    assert max(np.linalg.norm(np.asarray(i["com"][:2]) - start) for i in infos) <= IN_PLACE_RADIUS
+    assert info["is_success"] and info["hop_count"] >= 30 and info["stray"] <= IN_PLACE_RADIUS
+
+
+@pytest.mark.parametrize("heading_deg", [0.0, 90.0])
+def test_the_spatial_2link_monoped_hops_10_m_along_its_heading(heading_deg):
+    info, infos = hop("m3d-2link", target_speed=0.5, seconds=24.0, heading_deg=heading_deg)
+    assert "termination_reason" not in info and info["is_success"]
+    assert info["distance"] >= 10.0 and abs(info["speed"] - 0.5) <= 0.1
+    heading = np.radians(heading_deg)
+    travel = np.asarray(info["com"][:2]) - np.asarray(infos[0]["com"][:2])
+    assert travel @ [np.cos(heading), np.sin(heading)] >= 10.0
+    assert abs(travel @ [-np.sin(heading), np.cos(heading)]) <= 0.05 * 10.0  # it keeps to its line
+
+
+@pytest.mark.parametrize("slope_deg", [5.0, -5.0])
+def test_the_spatial_2link_monoped_hops_up_and_down_a_slope(slope_deg):
+    info, _ = hop("m3d-2link", "incline", slope_deg=slope_deg)
+    assert "termination_reason" not in info and info["is_success"]
+
+
 def test_a_stop_lands_and_balances():
     info, infos = hop("m2d-2link", target_speed=0.5, stop_time=6.0)
     assert "termination_reason" not in info and info["is_success"] and info["balanced"]

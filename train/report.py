@@ -29,8 +29,8 @@ from bipeds.train.policies import policy_factory
 from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.parameters import BodyParameters
 
-# the planar bodies' other task settings the report also runs (default first: balance on both feet, walking
-# or hopping uphill at 5 deg, stairs down, hopping at 0.5 m/s)
+# the other task settings the report also runs (default first: balance on both feet, walking or hopping uphill
+# at 5 deg, stairs down, hopping at 0.5 m/s)
 VARIANTS = {
     "b2d": {"balance": (("random, one foot", {"support": "single"}),),
             "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
@@ -40,6 +40,11 @@ VARIANTS = {
                      ("random, stop at 6 s", {"stop_time": 6.0})),
             "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
             "stairs": (("random, up", {"direction": "up"}),)},
+    "m3d": {"walk": (("random, in place", {"target_speed": 0.0}),
+                     ("random, 1.0 m/s", {"target_speed": 1.0}),
+                     ("random, stop at 6 s", {"stop_time": 6.0}),
+                     ("random, heading 90 deg", {"heading_deg": 90.0})),
+            "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),)},
 }
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
 QUICK_FRAME_EVERY = 12  # in a quick report's GIFs (10 frames/s): the rendering is a third of a film's time

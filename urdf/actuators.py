@@ -53,22 +53,11 @@ def with_torque_limits(model: BodyModel) -> BodyModel:
     """``model`` with every torque-driven joint's ``torque_limit`` [N m] derived as the module docstring says."""
     kinematics = TreeKinematics(model)
     frames = kinematics.frames({})
-    children: dict[str, list[str]] = {}
-    for link in model.links:
-        if link.parent is not None:
-            children.setdefault(link.parent, []).append(link.name)
-
-    def distal(name: str) -> list[str]:
-        out = [name]
-        for child in children.get(name, ()):
-            out += distal(child)
-        return out
-
     links = []
     for link in model.links:
         joint = link.joint
         if joint is not None and joint.torque_driven:
-            below = [model.link(name) for name in distal(link.name)]
+            below = model.distal(link.name)
             origin = frames[link.name][:3, 3]
             pads = [frames[b.name][:3, 3] for b in below if b.role == "pad"]
             if pads:

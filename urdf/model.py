@@ -128,6 +128,14 @@ class BodyModel:
                 return link
         raise KeyError(f"{self.name} has no link {name!r}")
 
+    def distal(self, name: str) -> tuple[Link, ...]:
+        """Link ``name`` and every link below it, in the model's order (parents come first)."""
+        below = {name}
+        for link in self.links:
+            if link.parent in below:
+                below.add(link.name)
+        return tuple(link for link in self.links if link.name in below)
+
     @property
     def joints(self) -> tuple[Joint, ...]:
         return tuple(link.joint for link in self.links if link.joint is not None)

@@ -24,6 +24,7 @@ SAGITTAL_BIPED_TASKS = {"drop": "Drop", "balance": "Balance", "walk": "Walk", "i
                         "stairs": "StairsWalk"}
 SPATIAL_TASKS = {"drop": "Drop", "balance": "Balance"}
 SPATIAL_BIPED_TASKS = {**SPATIAL_TASKS, "walk": "Walk", "incline": "InclineWalk"}
+SPATIAL_MONOPED_TASKS = {**SPATIAL_TASKS, "walk": "Hop", "incline": "InclineHop"}
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,7 @@ with a kinematic extension, 8 DOF.  Masses and lengths are the planar m2d-2link'
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
 from bipeds.urdf.parameters import PAD_RADIUS
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord, SagittalTwin
+from bipeds.urdf.record import SPATIAL_MONOPED_TASKS, BodyRecord, SagittalTwin
 
 LEG = 1.0  # L_2, m (Table 6.1)
 
@@ -21,6 +21,6 @@ RECORD = BodyRecord(
         extensions=("leg_end",),
         pads=(("foot_pad", "extension", (0.0, 0.0, PAD_RADIUS)),),
     ),
-    tasks=SPATIAL_TASKS,
+    tasks=SPATIAL_MONOPED_TASKS,
     sagittal_twin=SagittalTwin("5.11", "m2d-2link"),  # Table 6.1's links
 )

@@ -1,0 +1,108 @@
+"""The frontal plane of a spatial monoped's hop: Raibert's placement and attitude across the heading.
+
+Raibert's 3D hopping machine (the thesis' ref [111]) ran with the planar
+algorithm applied in each of two vertical planes: the thrust once, along the
+leg, and the foot placement and the body attitude once forward and once
+sideways.  The sagittal plane hops by the planar twin's controller
+(:mod:`bipeds.baselines.hopping` through :mod:`bipeds.baselines.sagittal_twin`:
+thrust, forward placement, pitch); this is the other plane, on the frontal hip:
+
+* **placement**, in flight: the foot lands ``y_d T_s / 2 + K_v y_d +
+  DRIFT_GAIN y`` to the left of the centre of mass, with ``y_d`` the sideways
+  speed, ``T_s`` the last stance's duration (the twin's), ``K_v`` the twin's
+  speed gain and ``y`` the sideways distance hopped since the start (the
+  integral of the sideways speed, the twin's drift term with a command of 0);
+  the frontal hip servoes the leg's angle across the body to it, a PD at the
+  twin's ``FLIGHT_FREQUENCY`` on the leg's inertia about the hip;
+* **attitude**, in stance: the frontal hip holds the body link upright across
+  the heading, a PD at the twin's ``ATTITUDE_FREQUENCY`` on the inertia of
+  everything the leg carries about the hip.
+
+The heading is the one the twin's plane lies along.  Nothing turns the body
+about the vertical (the leg has no yaw joint), as on Raibert's machine.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bipeds.baselines.hopping import (ATTITUDE_DAMPING, ATTITUDE_FREQUENCY, DRIFT_BAND, DRIFT_GAIN, FLIGHT_FREQUENCY,
+                                      MAX_DRIFT, MAX_LEG_ANGLE)
+from bipeds.baselines.servo import capped_gains
+from bipeds.baselines.spatial_walking import frontal_angle, inertia_about
+from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
+from bipeds.urdf.pinned import PinnedBody
+
+
+class FrontalHopping:
+    """Frontal-hip torques for a hopping spatial monoped (module docstring)."""
+
+    def __init__(self, params, torque_joint_names, dt: float, speed_gain: float):
+        """``speed_gain``: the twin's ``K_v`` (s)."""
+        self.body = PinnedBody(params, tuple(torque_joint_names))
+        self.params, self.dt = params, dt
+        self.torque_joint_names = tuple(torque_joint_names)
+        model = self.body.model
+        spec = {j.name: j for j in model.joints}
+        (name,) = [n for n in self.torque_joint_names if spec[n].role == "frontal_hip"]
+        child = next(link for link in model.links if link.joint is not None and link.joint.name == name)
+        q0 = self.body.standing()
+        frames = self.body.frames(q0)
+        axis = self.body.kinematics.joint_axes(frames)[name]
+        leg = {link.name for link in model.distal(child.name)}
+        self.row = self.torque_joint_names.index(name)
+        self.column = FREE_BASE_POSITIONS + self.body.joint_names.index(name)
+        self.rate_column = FREE_BASE_VELOCITIES + self.body.joint_names.index(name)
+        self.sign = float(np.sign(axis[0]))  # a turn of this sign swings the foot to the heading's left
+        self.link = child.name
+        point = frames[child.name][:3, 3]
+        carried = inertia_about(model, frames, lambda link: link.name not in leg, point, axis)
+        swung = inertia_about(model, frames, lambda link: link.name in leg, point, axis)
+        w, z = ATTITUDE_FREQUENCY, ATTITUDE_DAMPING
+        self.attitude_gains = capped_gains(carried * w * w, 2 * z * w * carried, carried, dt)
+        w = FLIGHT_FREQUENCY
+        self.swing_gains = capped_gains(swung * w * w, 2 * w * swung, swung, dt)
+        self.speed_gain = speed_gain
+        self._drift: np.ndarray | None = None  # per environment, the sideways distance hopped (m)
+
+    def start(self, batch: int, episode_start=None) -> None:
+        """Size the per-environment drift for ``batch`` rows; forget it where an episode starts."""
+        if self._drift is None or len(self._drift) != batch:
+            self._drift = np.zeros(batch)
+        if episode_start is not None:
+            self._drift[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
+
+    def torques(self, q: np.ndarray, qd: np.ndarray, heading: float, flying: bool, stance_duration: float,
+                row: int) -> np.ndarray:
+        """The frontal hip's torque (``torque_joint_names`` order, zero elsewhere) for environment ``row``:
+        ``flying`` whether the hop is in flight, ``stance_duration`` the last stance's (s)."""
+        out = np.zeros(len(self.torque_joint_names))
+        across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
+        roll, roll_rate = frontal_angle(q, qd, self.params.rest_rotation, heading)
+        frames = self.body.frames(q)
+        speed = float(self.body.com_velocity(q, qd) @ across)
+        if abs(speed) <= DRIFT_BAND:
+            self._drift[row] += speed * self.dt
+        if not flying:
+            kp, kd = self.attitude_gains
+            out[self.row] = self.sign * (kp * roll + kd * roll_rate)
+            return out
+        com = self.body.kinematics.center_of_mass(frames)
+        aside = (speed * stance_duration / 2.0 + self.speed_gain * speed
+                 + DRIFT_GAIN * max(-MAX_DRIFT, min(MAX_DRIFT, float(self._drift[row]))))
+        origin = frames[self.link][:3, 3]
+        foot = self.body.kinematics.pad_positions(frames).mean(axis=0)
+        length = max(float(np.linalg.norm(foot - origin)), 1e-3)
+        reach = (float(com @ across) + aside - float(origin @ across)) / length
+        angle = math.asin(max(-math.sin(MAX_LEG_ANGLE), min(math.sin(MAX_LEG_ANGLE), reach)))
+        # the leg's angle across the heading as it is, the sagittal hip's share included where the body has
+        # turned off the heading
+        now = math.asin(max(-1.0, min(1.0, float((foot - origin) @ across) / length)))
+        kp, kd = self.swing_gains
+        out[self.row] = self.sign * kp * (angle - now) - kd * qd[self.rate_column]
+        return out
+
+
+__all__ = ["FrontalHopping"]
