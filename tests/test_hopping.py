@@ -128,6 +128,10 @@ def test_hop_keywords_are_checked():
         bipeds.envs.make("m2d-2link", "walk", target_speed=-0.5)
     with pytest.raises(ValueError, match="target_speed"):
         bipeds.envs.make("b2d-5link", "walk", target_speed=0.0)  # a biped walks: 0 is not its speed
+    with pytest.raises(ValueError, match="heading_deg is a spatial body's keyword"):
+        bipeds.envs.make("m2d-2link", "walk", heading_deg=90.0)
+    with pytest.raises(ValueError, match=r"heading_deg.*-180.*180.*270"):
+        bipeds.envs.make("m3d-2link", "walk", heading_deg=270.0)
 
 
 def test_the_harness_evaluates_and_films_a_hop(tmp_path):
