@@ -122,6 +122,8 @@ class SagittalTwinReference:
         self.planar.reset()
         if self.frontal is not None:
             self.frontal.reset()
+        if self.hopping is not None:
+            self.hopping.reset()
 
     def heading(self, obs: np.ndarray) -> float:
         """The yaw (rad) of the spatial body's body link."""
@@ -193,8 +195,7 @@ class SagittalTwinReference:
             hop = self.planar.phase(k) if self.hopping is not None else None
             if hop is not None and hop.phase != "landing":
                 q, qd = obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd]
-                heading = self.heading(obs) if headings[k] is None else headings[k]
-                torques += self.hopping.torques(q, qd, heading, hop.phase == "flight", self.planar.stance_time(hop), k)
+                torques += self.hopping.torques(q, qd, headings[k], hop.phase, self.planar.stance_time(hop), k)
             elif self.frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
                 torques += self.frontal.torques(obs, k)
             if self.stepping is not None:

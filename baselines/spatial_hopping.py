@@ -12,8 +12,10 @@ thrust, forward placement, pitch); this is the other plane, on the frontal hip:
   speed, ``T_s`` the last stance's duration (the twin's), ``K_v`` the twin's
   speed gain and ``y`` the sideways distance hopped since the start (the
   integral of the sideways speed, the twin's drift term with a command of 0);
-  the frontal hip servoes the leg's angle across the body to it, a PD at the
-  twin's ``FLIGHT_FREQUENCY`` on the leg's inertia about the hip;
+  the frontal hip servoes the leg's angle across the heading (measured from
+  the foot, so that the sagittal hip's share of a body turned off the
+  heading counts too) to it, a PD at the twin's ``FLIGHT_FREQUENCY`` on the
+  leg's inertia about the hip;
 * **attitude**, in stance: the frontal hip holds the body link upright across
   the heading, a PD at the twin's ``ATTITUDE_FREQUENCY`` on the inertia of
   everything the leg carries about the hip.
@@ -32,7 +34,7 @@ from bipeds.baselines.hopping import (ATTITUDE_DAMPING, ATTITUDE_FREQUENCY, DRIF
                                       MAX_DRIFT, MAX_LEG_ANGLE)
 from bipeds.baselines.servo import capped_gains
 from bipeds.baselines.spatial_walking import frontal_angle, inertia_about
-from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
+from bipeds.urdf.model import FREE_BASE_VELOCITIES
 from bipeds.urdf.pinned import PinnedBody
 
 
@@ -46,14 +48,19 @@ class FrontalHopping:
         self.torque_joint_names = tuple(torque_joint_names)
         model = self.body.model
         spec = {j.name: j for j in model.joints}
-        (name,) = [n for n in self.torque_joint_names if spec[n].role == "frontal_hip"]
+        hips = [n for n in self.torque_joint_names if spec[n].role == "frontal_hip"]
+        if len(hips) != 1:
+            raise ValueError(f"{params.key} has frontal hips {hips}: a hopping monoped has one")
+        (name,) = hips
         child = next(link for link in model.links if link.joint is not None and link.joint.name == name)
         q0 = self.body.standing()
         frames = self.body.frames(q0)
         axis = self.body.kinematics.joint_axes(frames)[name]
+        if abs(axis[0]) < 0.5:
+            raise ValueError(f"{name} turns about {np.round(axis, 3)} standing: a frontal hip turns about the "
+                             "body's forward axis")
         leg = {link.name for link in model.distal(child.name)}
         self.row = self.torque_joint_names.index(name)
-        self.column = FREE_BASE_POSITIONS + self.body.joint_names.index(name)
         self.rate_column = FREE_BASE_VELOCITIES + self.body.joint_names.index(name)
         self.sign = float(np.sign(axis[0]))  # a turn of this sign swings the foot to the heading's left
         self.link = child.name
@@ -67,6 +74,10 @@ class FrontalHopping:
         self.speed_gain = speed_gain
         self._drift: np.ndarray | None = None  # per environment, the sideways distance hopped (m)
 
+    def reset(self) -> None:
+        """Forget every environment's drift."""
+        self._drift = None
+
     def start(self, batch: int, episode_start=None) -> None:
         """Size the per-environment drift for ``batch`` rows; forget it where an episode starts."""
         if self._drift is None or len(self._drift) != batch:
@@ -74,18 +85,19 @@ class FrontalHopping:
         if episode_start is not None:
             self._drift[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
 
-    def torques(self, q: np.ndarray, qd: np.ndarray, heading: float, flying: bool, stance_duration: float,
+    def torques(self, q: np.ndarray, qd: np.ndarray, heading: float, phase: str, stance_duration: float,
                 row: int) -> np.ndarray:
         """The frontal hip's torque (``torque_joint_names`` order, zero elsewhere) for environment ``row``:
-        ``flying`` whether the hop is in flight, ``stance_duration`` the last stance's (s)."""
+        ``phase`` the twin's hop phase (:class:`~bipeds.baselines.hopping.HopState`), ``stance_duration``
+        the last stance's (s)."""
         out = np.zeros(len(self.torque_joint_names))
         across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
         roll, roll_rate = frontal_angle(q, qd, self.params.rest_rotation, heading)
         frames = self.body.frames(q)
         speed = float(self.body.com_velocity(q, qd) @ across)
-        if abs(speed) <= DRIFT_BAND:
+        if phase != "start" and abs(speed) <= DRIFT_BAND:  # as the twin's: no wind-up while starting
             self._drift[row] += speed * self.dt
-        if not flying:
+        if phase != "flight":
             kp, kd = self.attitude_gains
             out[self.row] = self.sign * (kp * roll + kd * roll_rate)
             return out

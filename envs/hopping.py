@@ -57,7 +57,7 @@ class HopTracker:
         self.reset()
 
     def reset(self) -> None:
-        self.touchdowns: list[tuple[float, float]] = []  # (time, centre-of-mass x)
+        self.touchdowns: list[tuple[float, float]] = []  # (time, centre of mass along the hop)
         self.touchdown_angle = 0.0
         self._apexes: list[float] = []
         self._stance = True

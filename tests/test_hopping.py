@@ -74,6 +74,29 @@ def test_the_spatial_2link_monoped_hops_up_and_down_a_slope(slope_deg):
     assert "termination_reason" not in info and info["is_success"]
 
 
+def test_a_reset_spatial_hop_forgets_its_sideways_drift():
+    """``reset()`` without ``episode_start`` (as the kickstart's demonstrations call it) starts every part of the
+    controller afresh, the frontal drift included."""
+    env = bipeds.envs.make("m3d-2link", "walk", target_speed=0.5)
+    policy = reference_policy(env)
+
+    def actions(seed):
+        obs, _ = env.reset(seed=seed)
+        out = []
+        for _ in range(240):
+            action, _ = policy.predict(obs)
+            out.append(action)
+            obs, *_ = env.step(action)
+        return np.array(out)
+
+    fresh = actions(1)
+    policy.reset()
+    actions(0)
+    policy.reset()
+    np.testing.assert_array_equal(actions(1), fresh)
+    env.close()
+
+
 def test_a_stop_lands_and_balances():
     info, infos = hop("m2d-2link", target_speed=0.5, stop_time=6.0)
     assert "termination_reason" not in info and info["is_success"] and info["balanced"]

@@ -318,8 +318,8 @@ def write_html(markdown_path: Path) -> Path:
 
 
 def _table_cells(seed: int, episodes: int, variants: bool = True) -> list[tuple[str, str, tuple]]:
-    """(id, scenario label, cell) of the main table: each id's random scenario (and, with ``variants``, a
-    planar body's variants of its task) over ``episodes`` seeds, each named scenario once."""
+    """(id, scenario label, cell) of the main table: each id's random scenario (and, with ``variants``, the
+    body's variants of its task, ``VARIANTS``) over ``episodes`` seeds, each named scenario once."""
     out = []
     for body, task in JOBS:
         eid = env_id(body, task)
