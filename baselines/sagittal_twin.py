@@ -30,8 +30,8 @@ independently (5.11).  Here:
   in the vertical plane along the task's heading, and Raibert's placement and attitude
   across it on the frontal hip (:mod:`bipeds.baselines.spatial_hopping`); both planes
   stay on the task's heading, whatever the body's yaw, so that a turned body still
-  hops along the line (planes turning with the body fed its yaw back through the
-  sideways placement: at 0.5 m/s the heading swung up to 2.5 rad within 12 s).
+  hops along the line (planes turning with the body would feed its yaw back
+  through the sideways placement).
   After a ``stop_time`` the twin lands and the frontal LQR balances, as in a drop.
 """
 
@@ -80,9 +80,8 @@ class SagittalTwinReference:
         self._planar_limits = np.array([j.torque_limit for j in driven])
         hopping = base.task.reference == "hopping"
         if hopping:
-            terrain = base.terrain
             self.planar = HoppingReference(planar, names, torque_names, self._planar_limits, base.dt,
-                                           base.task.command, terrain.slope, base.task.stop_time)
+                                           base.task.command, base.terrain.slope, base.task.stop_time)
         elif base.task.walks:
             self.planar = WalkingReference(planar, names, torque_names, self._planar_limits, base.dt,
                                            base.task.command, base.terrain.stairs, start_time=START_SHIFT_TIME)
@@ -101,8 +100,8 @@ class SagittalTwinReference:
         self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
         self.frontal = self.stepping = self.hopping = None
         frontal = any(spec[n].role.startswith("frontal") for n in self.torque_joint_names)
-        self._task_heading = getattr(base.task, "heading", 0.0)
-        if hopping:
+        if hopping:  # both planes on the task's heading (module docstring)
+            self._task_heading = base.task.heading
             self.hopping = FrontalHopping(self.params, self.torque_joint_names, base.dt, self.planar.speed_gain)
         elif base.task.walks and any(spec[n].role == "frontal_hip" for n in self.torque_joint_names):
             self.stepping = FrontalStepping(self.params, self.torque_joint_names, base.dt)

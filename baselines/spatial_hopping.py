@@ -33,7 +33,7 @@ import numpy as np
 from bipeds.baselines.hopping import (ATTITUDE_DAMPING, ATTITUDE_FREQUENCY, DRIFT_BAND, DRIFT_GAIN, FLIGHT_FREQUENCY,
                                       MAX_DRIFT, MAX_LEG_ANGLE)
 from bipeds.baselines.servo import capped_gains
-from bipeds.baselines.spatial_walking import frontal_angle, inertia_about
+from bipeds.baselines.spatial_walking import frontal_angle, frontal_hip_sign, inertia_about
 from bipeds.urdf.model import FREE_BASE_VELOCITIES
 from bipeds.urdf.pinned import PinnedBody
 
@@ -56,13 +56,10 @@ class FrontalHopping:
         q0 = self.body.standing()
         frames = self.body.frames(q0)
         axis = self.body.kinematics.joint_axes(frames)[name]
-        if abs(axis[0]) < 0.5:
-            raise ValueError(f"{name} turns about {np.round(axis, 3)} standing: a frontal hip turns about the "
-                             "body's forward axis")
+        self.sign = frontal_hip_sign(name, axis)  # a turn of this sign swings the foot to the heading's left
         leg = {link.name for link in model.distal(child.name)}
         self.row = self.torque_joint_names.index(name)
         self.rate_column = FREE_BASE_VELOCITIES + self.body.joint_names.index(name)
-        self.sign = float(np.sign(axis[0]))  # a turn of this sign swings the foot to the heading's left
         self.link = child.name
         point = frames[child.name][:3, 3]
         carried = inertia_about(model, frames, lambda link: link.name not in leg, point, axis)
@@ -93,7 +90,6 @@ class FrontalHopping:
         out = np.zeros(len(self.torque_joint_names))
         across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
         roll, roll_rate = frontal_angle(q, qd, self.params.rest_rotation, heading)
-        frames = self.body.frames(q)
         speed = float(self.body.com_velocity(q, qd) @ across)
         if phase != "start" and abs(speed) <= DRIFT_BAND:  # as the twin's: no wind-up while starting
             self._drift[row] += speed * self.dt
@@ -101,6 +97,7 @@ class FrontalHopping:
             kp, kd = self.attitude_gains
             out[self.row] = self.sign * (kp * roll + kd * roll_rate)
             return out
+        frames = self.body.frames(q)
         com = self.body.kinematics.center_of_mass(frames)
         aside = (speed * stance_duration / 2.0 + self.speed_gain * speed
                  + DRIFT_GAIN * max(-MAX_DRIFT, min(MAX_DRIFT, float(self._drift[row]))))

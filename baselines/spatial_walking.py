@@ -101,14 +101,12 @@ class FrontalStepping:
             if spec[name].role != "frontal_hip":
                 continue
             side, point = child[name].side, frames[child[name].name][:3, 3]
-            if abs(axes[name][0]) < 0.5:
-                raise ValueError(f"{name} turns about {np.round(axes[name], 3)} standing: a frontal hip turns "
-                                 "about the body's forward axis")
+            sign = frontal_hip_sign(name, axes[name])
             carried = inertia_about(self.body.model, frames, lambda link: link.side != side, point, axes[name])
             leg = inertia_about(self.body.model, frames, lambda link: link.side == side, point, axes[name])
             self.hips[side] = FrontalHip(
                 row, FREE_BASE_POSITIONS + names.index(name), FREE_BASE_VELOCITIES + names.index(name),
-                float(np.sign(axes[name][0])), child[name].name,
+                sign, child[name].name,
                 np.flatnonzero([pad.side == side for pad in self.body.model.pads]),
                 capped_gains(carried * ROLL_FREQUENCY**2, 2 * DAMPING_RATIO * ROLL_FREQUENCY * carried, carried, dt),
                 capped_gains(leg * SWING_FREQUENCY**2, 2 * DAMPING_RATIO * SWING_FREQUENCY * leg, leg, dt))
@@ -184,6 +182,15 @@ class FrontalStepping:
         for hip in self.hips.values():  # a leg turned toward -y about its foot carries the hips toward +y
             out[hip.row] -= hip.sign * lean / len(self.hips)
         return out
+
+
+def frontal_hip_sign(name: str, axis: np.ndarray) -> float:
+    """The sign of a turn of frontal hip ``name`` (its ``axis`` standing, world) that swings the foot to the
+    body's left; a hip that does not turn about the body's forward axis is refused."""
+    if abs(axis[0]) < 0.5:
+        raise ValueError(f"{name} turns about {np.round(axis, 3)} standing: a frontal hip turns about the body's "
+                         "forward axis")
+    return float(np.sign(axis[0]))
 
 
 def frontal_angle(q: np.ndarray, qd: np.ndarray, rest_rotation: np.ndarray, heading: float) -> tuple[float, float]:
