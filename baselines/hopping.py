@@ -180,6 +180,10 @@ class HoppingReference:
         """Where environment ``row`` of the last batch is in its hop."""
         return self._hops[row]
 
+    def landing(self, row: int) -> bool:
+        """Whether environment ``row`` of the last batch has handed over to the landing (a stop)."""
+        return row < len(self._hops) and self._hops[row].phase == "landing"
+
     def stance_time(self, hop: HopState) -> float:
         """The stance duration (s) a placement assumes: the last one measured, else the spring's half period."""
         return hop.stance_duration if hop.stance_duration else math.pi / self.omega

@@ -12,6 +12,13 @@ independently (5.11).  Here:
   spatial body's sagittal joints.  The twin's link table is the spatial body's own
   masses and lengths (the names are the same), so its gains follow
   ``link_masses`` / ``link_lengths``.
+  In the flight of a landing (a drop, a balance, a hop's stop) the projection's root velocity is
+  shifted so that the twin's centre of mass moves as the spatial body's does: the twin does not see the
+  frontal hips swing the legs, nor the body's roll and yaw, and in a still drop with 0.1 rad of pose noise
+  its own reading of its centre of mass's speed drifted 0.5 m/s from the body's within 0.1 s, which its
+  5.6.2 landing servo chased until its torques saturated (random drops, seeds 0-59: m3d-2link 5 -> 7,
+  m3d-4link 9 -> 12, b3d-3link-10dof 19 -> 23, b3d-5link 22 -> 25).  The walking and hopping gaits keep
+  the twin's own reading, on which they were tuned.
 * **Frontal**: where the body has frontal joints, the frontal LQR of its own pinned
   model (:mod:`bipeds.baselines.spatial_balance`, the mirror-odd part; its torques
   are odd combinations, which the twin's virtual leg does not feel) and, in
@@ -32,7 +39,9 @@ independently (5.11).  Here:
   stay on the task's heading, whatever the body's yaw, so that a turned body still
   hops along the line (planes turning with the body would feed its yaw back
   through the sideways placement).
-  After a ``stop_time`` the twin lands and the frontal LQR balances, as in a drop.
+  After a ``stop_time`` the twin lands and the frontal LQR balances, as in a drop, both planes on the
+  heading the body held through the flight (on the task's, the stop at 6 s at 0.5 m/s landed on 9 of 20
+  seeds, on the body's 15).
 """
 
 from __future__ import annotations
@@ -49,7 +58,9 @@ from bipeds.baselines.spatial_hopping import FrontalHopping
 from bipeds.baselines.spatial_walking import START_SHIFT_TIME, FrontalStepping
 from bipeds.baselines.walking import WalkingReference
 from bipeds.urdf.bodies import body_parameters, record
+from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
+from bipeds.urdf.pinned import PinnedBody
 from bipeds.urdf.rotations import quaternion_matrix, unturn, yaw_of
 from bipeds.urdf.planar import PITCH_AXIS, planar_model
 
@@ -73,6 +84,8 @@ class SagittalTwinReference:
         planar = twin_parameters(self.params)
         model = planar_model(planar)
         self._planar_joints = tuple(j.name for j in model.movable_joints)
+        self._twin = PlanarKinematics(planar, self._planar_joints)
+        self._spatial = PinnedBody(self.params, self.torque_joint_names)
         names = ([f"q_{j}" for j in self._planar_joints] + [f"qd_{j}" for j in self._planar_joints]
                  + [f"contact_{link.name}" for link in model.pads])
         driven = [j for j in model.body_joints if j.torque_driven]
@@ -88,6 +101,7 @@ class SagittalTwinReference:
         else:
             twin = DoubleSupportReference if planar.legs else MonopedReference
             self.planar = twin(planar, names, torque_names, self._planar_limits, base.dt)
+        self._lands = not hopping and not base.task.walks  # the twin lands and balances: a drop, a balance
         # a spatial joint turning about the planar pitch axis counts as the twin's joint, one about the
         # opposite axis with its sign reversed
         spec = {j.name: j for j in base.body.model.joints}
@@ -128,9 +142,10 @@ class SagittalTwinReference:
         """The yaw (rad) of the spatial body's body link."""
         return yaw_of(quaternion_matrix(obs[3:7]) @ self._rest.T)
 
-    def projection(self, obs: np.ndarray, heading: float | None = None) -> np.ndarray:
+    def projection(self, obs: np.ndarray, heading: float | None = None, landing: bool = False) -> np.ndarray:
         """The planar twin's observation of the spatial body's sagittal plane: the vertical plane along
-        ``heading`` (default: the body's own, :meth:`heading`)."""
+        ``heading`` (default: the body's own, :meth:`heading`); ``landing``: in flight with the spatial body's
+        centre of mass velocity (module docstring; on the ground the twin's balance reads no root velocity)."""
         q, qd = obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd]
         contact = obs[self._n_q + self._n_qd:]
         R = quaternion_matrix(q[3:7])
@@ -148,8 +163,13 @@ class SagittalTwinReference:
         for name in self._planar_joints[3:]:
             sign = self._sign.get(name, 1.0)
             positions[name], velocities[name] = sign * joints[name], sign * rates[name]
-        return np.concatenate([[positions[j] for j in self._planar_joints],
-                               [velocities[j] for j in self._planar_joints], contact])
+        planar_q = np.array([positions[j] for j in self._planar_joints])
+        planar_qd = np.array([velocities[j] for j in self._planar_joints])
+        if landing and not (contact > 0.5).any():
+            _, seen = self._twin.center_of_mass(planar_q, planar_qd)
+            moving = turn @ self._spatial.com_velocity(q, qd)
+            planar_qd[:2] += (moving[0] - seen[0], moving[2] - seen[1])  # root_x, root_z
+        return np.concatenate([planar_q, planar_qd, contact])
 
     def flight_headings(self, batch: np.ndarray, episode_start=None) -> list[float | None]:
         """Per environment, the sagittal plane's heading: in flight the body's heading when it left the
@@ -174,11 +194,14 @@ class SagittalTwinReference:
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         observation = np.asarray(observation, dtype=float)
         batch = observation.reshape(-1, observation.shape[-1])
-        if self.hopping is not None:
-            headings = [self._task_heading] * len(batch)
-        else:
-            headings = self.flight_headings(batch, episode_start)
-        planar = np.array([self.projection(o, h) for o, h in zip(batch, headings)])
+        headings = self.flight_headings(batch, episode_start)
+        landing = [self._lands] * len(batch)
+        if self.hopping is not None:  # the task's heading, the held one from the landing of a stop on
+            starting = (np.zeros(len(batch), bool) if episode_start is None
+                        else np.asarray(episode_start, dtype=bool).reshape(-1))
+            landing = [self.planar.landing(k) and not starting[k] for k in range(len(batch))]
+            headings = [held if lands else self._task_heading for held, lands in zip(headings, landing)]
+        planar = np.array([self.projection(o, h, lands) for o, h, lands in zip(batch, headings, landing)])
         planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)
         planar_actions = planar_actions.reshape(len(batch), -1)
         n = len(self._planar_limits)

@@ -225,6 +225,34 @@ def test_info_carries_the_physical_state():
         env.close()
 
 
+@pytest.mark.parametrize("env_id", ["bipeds/B2D5Link-Drop-v0", "bipeds/B3D7Link-Drop-v0"])
+def test_info_reads_the_centre_of_mass_velocity_of_the_state_reached(env_id):
+    """Read without PyBullet's forward kinematics, the links' velocities were those it computed inside the last
+    substep, before that substep's velocity update: under full-scale random actions the centre of mass's
+    velocity was up to 0.7 m/s off the state the step reached.  Here it is checked against the body model's own
+    kinematics of that state (the observation's joint angles and rates)."""
+    from bipeds.urdf.kinematics import PlanarKinematics
+    from bipeds.urdf.pinned import PinnedBody
+
+    env = gym.make(env_id, drop_height=(2.0, 2.0))
+    base = env.unwrapped
+    rng = np.random.default_rng(0)
+    env.reset(seed=3)
+    worst = 0.0
+    for _ in range(12):  # in flight, the legs flailing
+        env.step(rng.uniform(-1.0, 1.0, env.action_space.shape).astype(np.float32))
+        reading = base._reading
+        if base.body.floating:
+            expected = PinnedBody(base.params, base.torque_joint_names).com_velocity(reading.q, reading.qd)
+            measured = reading.com_velocity_3d
+        else:
+            _, expected = PlanarKinematics(base.params, base.body.joint_names).center_of_mass(reading.q, reading.qd)
+            measured = reading.com_velocity
+        worst = max(worst, float(np.abs(measured - expected).max()))
+    env.close()
+    assert worst < 1e-6
+
+
 def test_a_fall_terminates_and_the_time_limit_truncates():
     env = bipeds.make("m2d-2link", "balance", scenario="still")
     try:

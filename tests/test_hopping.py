@@ -103,6 +103,15 @@ def test_a_stop_lands_and_balances():
     assert infos[int(5.0 * 120)]["hop_count"] >= 8  # it hopped before it stopped
 
 
+@pytest.mark.parametrize("seed", [0, 5])
+def test_a_spatial_stop_lands_on_the_heading_the_body_held(seed):
+    """The stop's landing sees the body in the plane of the heading it held through the flight, as a drop
+    does; on the task's heading these seeds fell (the report's cell: 9 of 20 seeds, now 15)."""
+    info, infos = hop("m3d-2link", seed=seed, target_speed=0.5, stop_time=6.0)
+    assert "termination_reason" not in info and info["is_success"] and info["balanced"]
+    assert infos[int(5.0 * 120)]["hop_count"] >= 8
+
+
 @pytest.mark.parametrize("direction", ["up", "down"])
 def test_the_2link_monoped_hops_a_flight_of_stairs(direction):
     info, _ = hop("m2d-2link", "stairs", direction=direction, steps=5)

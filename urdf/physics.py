@@ -232,7 +232,10 @@ class Body:
         """Measure the body now (one call each for joints, links and contacts); the pad forces and
         contacts come from ``thesis_pads`` (a :class:`~bipeds.envs.contact.ThesisPads`) when given."""
         states = self._joint_states(self.id, self.movable)
-        links = self._link_states(self.id, self._read_links, computeLinkVelocity=1)
+        # forward kinematics recomputed: without it the links' velocities are those PyBullet computed inside the
+        # last substep, before that substep's velocity update (the centre of mass's velocity off by up to
+        # 0.7 m/s from the state reached, under full-scale random actions)
+        links = self._link_states(self.id, self._read_links, computeLinkVelocity=1, computeForwardKinematics=1)
         n = len(self._mass_links)
         centres = [links[k][0] for k in range(n)]
         velocities = [links[k][6] for k in range(n)]
