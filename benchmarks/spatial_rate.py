@@ -80,7 +80,7 @@ def raw_seconds(env, episodes: list[np.ndarray]) -> float:
             client.getJointStates(body.id, body.movable)
             client.getBasePositionAndOrientation(body.id)
             client.getBaseVelocity(body.id)
-            client.getLinkStates(body.id, body._read_links, computeLinkVelocity=1)
+            client.getLinkStates(body.id, body._read_links, computeLinkVelocity=1, computeForwardKinematics=1)
             client.getContactPoints(bodyA=body.id, bodyB=env.ground)
         total += time.perf_counter() - start
     return total

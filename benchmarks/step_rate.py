@@ -84,7 +84,7 @@ def raw_rate(env_id: str, steps: int, resets: list[int], reads: bool = False) ->
             client.stepSimulation()
         client.getJointStates(body.id, body.movable)
         if reads:
-            client.getLinkStates(body.id, body._read_links, computeLinkVelocity=1)
+            client.getLinkStates(body.id, body._read_links, computeLinkVelocity=1, computeForwardKinematics=1)
             client.getContactPoints(bodyA=body.id, bodyB=env.ground)
         if k in reset_at:
             client.restoreState(start_state)

@@ -136,7 +136,8 @@ class ThesisPads:
     def _touching(self) -> list[tuple[int, float, np.ndarray, tuple]]:
         """(pad, depth, ground normal, link state) of each pad reaching into the ground; the others lift."""
         a, touching = self.axis, []
-        for k, state in enumerate(self._pb["getLinkStates"](self.body.id, self.links, computeLinkVelocity=1)):
+        states = self._pb["getLinkStates"](self.body.id, self.links, computeLinkVelocity=1, computeForwardKinematics=1)
+        for k, state in enumerate(states):
             if a == 0:
                 depth, normal = self.terrain.penetration(np.array([state[0][0], state[0][2]]), self.radii[k])
             else:  # a frontal body: the ground is level across its plane
@@ -275,7 +276,7 @@ class SpatialThesisPads:
         return np.array([[nx, 0.0, nz], [nz, 0.0, -nx], [0.0, 1.0, 0.0]])
 
     def _update(self, dt: float, torques) -> list:
-        states = self._pb["getLinkStates"](self.body.id, self.links, computeLinkVelocity=1)
+        states = self._pb["getLinkStates"](self.body.id, self.links, computeLinkVelocity=1, computeForwardKinematics=1)
         touching = []
         for k, state in enumerate(states):
             depth, normal = self.terrain.penetration(np.array([state[0][0], state[0][2]]), self.radii[k])

@@ -384,7 +384,7 @@ class BipedEnv(gym.Env):
         if self._torso == -1:
             point, _ = self._client.getBasePositionAndOrientation(self.body.id)
         else:
-            point = self._client.getLinkState(self.body.id, self._torso)[0]
+            point = self._client.getLinkState(self.body.id, self._torso, computeForwardKinematics=1)[0]
         self._client.applyExternalForce(self.body.id, self._torso, [force * math.cos(direction),
                                         force * math.sin(direction), 0.0], point, p.WORLD_FRAME)
 

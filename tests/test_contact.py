@@ -48,20 +48,25 @@ def test_a_pad_holds_its_touchdown_point_and_slides_only_at_the_friction_limit(m
     env = bipeds.make("m2d-3link", "drop", contact_model="thesis", scenario=scenario, mu=mu)
     try:
         radius = env.unwrapped.params.pads[0].radius
-        points, ratios = [], []
+        points, ratios, airborne = [], [], []
 
         def record(info):
+            x = float(env.unwrapped._reading.pad_positions[0, 0])
             if info["pad_contact"][0]:
                 force = info["pad_forces"][0]
                 rolled = radius * info["link_angles"][2]  # the shank's absolute angle, counter-clockwise
-                points.append(float(env.unwrapped._reading.pad_positions[0, 0]) + rolled)
+                if not points:  # the control step it touched in carried it this far, part of it before touching
+                    airborne.append(abs(x - airborne.pop()))
+                points.append(x + rolled)
                 ratios.append(abs(force[0]) / force[1])
+            elif not points:
+                airborne[:] = [x]
 
         info = run(env, seed=0, steps=600, each=record)
         assert max(ratios) <= mu + 1e-9
-        moved = abs(points[-1] - points[0])  # from the first control step in contact to the end
-        if holds:  # back where it landed, within one physics step's travel at touchdown
-            assert info["is_success"] and moved < 0.006
+        moved = abs(points[-1] - points[0])  # from the end of the control step it touched in to the end
+        if holds:  # back where it landed, within 6 mm and that control step's travel
+            assert info["is_success"] and moved < 0.006 + airborne[0]
         else:
             assert max(ratios) == pytest.approx(mu) and moved > 0.05
     finally:
