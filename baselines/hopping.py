@@ -180,9 +180,14 @@ class HoppingReference:
         """Where environment ``row`` of the last batch is in its hop."""
         return self._hops[row]
 
-    def landing(self, row: int) -> bool:
-        """Whether environment ``row`` of the last batch has handed over to the landing (a stop)."""
-        return row < len(self._hops) and self._hops[row].phase == "landing"
+    def lands(self, row: int, rows: int) -> bool:
+        """Whether environment ``row`` of a batch of ``rows`` lands at its next step: it has handed over to the
+        landing of a stop, or hands over in this flight (a new batch starts from standing)."""
+        if len(self._hops) != rows:
+            return False
+        hop = self._hops[row]
+        return hop.phase == "landing" or (hop.phase == "flight" and self.stop_time is not None
+                                          and hop.time + self.dt >= self.stop_time)
 
     def stance_time(self, hop: HopState) -> float:
         """The stance duration (s) a placement assumes: the last one measured, else the spring's half period."""

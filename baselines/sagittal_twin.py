@@ -13,12 +13,10 @@ independently (5.11).  Here:
   masses and lengths (the names are the same), so its gains follow
   ``link_masses`` / ``link_lengths``.
   In the flight of a landing (a drop, a balance, a hop's stop) the projection's root velocity is
-  shifted so that the twin's centre of mass moves as the spatial body's does: the twin does not see the
-  frontal hips swing the legs, nor the body's roll and yaw, and in a still drop with 0.1 rad of pose noise
-  its own reading of its centre of mass's speed drifted 0.5 m/s from the body's within 0.1 s, which its
-  5.6.2 landing servo chased until its torques saturated (random drops, seeds 0-59: m3d-2link 5 -> 7,
-  m3d-4link 9 -> 12, b3d-3link-10dof 19 -> 23, b3d-5link 22 -> 25).  The walking and hopping gaits keep
-  the twin's own reading, on which they were tuned.
+  shifted so that the twin's centre of mass moves as the spatial body's does, for the 5.6.2 foot
+  placement it lands by: the twin does not see the frontal hips swing the legs, nor the body's roll
+  and yaw, and its own reading of its centre of mass's velocity strays from the body's as they move.
+  The walking and hopping gaits keep the twin's own reading, on which they were tuned.
 * **Frontal**: where the body has frontal joints, the frontal LQR of its own pinned
   model (:mod:`bipeds.baselines.spatial_balance`, the mirror-odd part; its torques
   are odd combinations, which the twin's virtual leg does not feel) and, in
@@ -39,9 +37,9 @@ independently (5.11).  Here:
   stay on the task's heading, whatever the body's yaw, so that a turned body still
   hops along the line (planes turning with the body would feed its yaw back
   through the sideways placement).
-  After a ``stop_time`` the twin lands and the frontal LQR balances, as in a drop, both planes on the
-  heading the body held through the flight (on the task's, the stop at 6 s at 0.5 m/s landed on 9 of 20
-  seeds, on the body's 15).
+  After a ``stop_time`` the twin lands and the frontal LQR balances as in a drop, from the flight it
+  lands in: the sagittal plane is then a drop's (the heading held through the flight, then the
+  body's own).
 """
 
 from __future__ import annotations
@@ -114,7 +112,7 @@ class SagittalTwinReference:
         self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
         self.frontal = self.stepping = self.hopping = None
         frontal = any(spec[n].role.startswith("frontal") for n in self.torque_joint_names)
-        if hopping:  # both planes on the task's heading (module docstring)
+        if hopping:  # both planes on the task's heading until a stop lands (module docstring)
             self._task_heading = base.task.heading
             self.hopping = FrontalHopping(self.params, self.torque_joint_names, base.dt, self.planar.speed_gain)
         elif base.task.walks and any(spec[n].role == "frontal_hip" for n in self.torque_joint_names):
@@ -196,10 +194,10 @@ class SagittalTwinReference:
         batch = observation.reshape(-1, observation.shape[-1])
         headings = self.flight_headings(batch, episode_start)
         landing = [self._lands] * len(batch)
-        if self.hopping is not None:  # the task's heading, the held one from the landing of a stop on
+        if self.hopping is not None:  # the task's heading; from a stop's landing on, a drop's
             starting = (np.zeros(len(batch), bool) if episode_start is None
                         else np.asarray(episode_start, dtype=bool).reshape(-1))
-            landing = [self.planar.landing(k) and not starting[k] for k in range(len(batch))]
+            landing = [self.planar.lands(k, len(batch)) and not starting[k] for k in range(len(batch))]
             headings = [held if lands else self._task_heading for held, lands in zip(headings, landing)]
         planar = np.array([self.projection(o, h, lands) for o, h, lands in zip(batch, headings, landing)])
         planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)

@@ -236,19 +236,19 @@ def test_info_reads_the_centre_of_mass_velocity_of_the_state_reached(env_id):
 
     env = gym.make(env_id, drop_height=(2.0, 2.0))
     base = env.unwrapped
+    if base.body.floating:
+        pinned = PinnedBody(base.params, base.torque_joint_names)
+        velocity = pinned.com_velocity
+    else:
+        planar = PlanarKinematics(base.params, base.body.joint_names)
+        velocity = lambda q, qd: planar.center_of_mass(q, qd)[1]  # noqa: E731
     rng = np.random.default_rng(0)
     env.reset(seed=3)
     worst = 0.0
     for _ in range(12):  # in flight, the legs flailing
-        env.step(rng.uniform(-1.0, 1.0, env.action_space.shape).astype(np.float32))
-        reading = base._reading
-        if base.body.floating:
-            expected = PinnedBody(base.params, base.torque_joint_names).com_velocity(reading.q, reading.qd)
-            measured = reading.com_velocity_3d
-        else:
-            _, expected = PlanarKinematics(base.params, base.body.joint_names).center_of_mass(reading.q, reading.qd)
-            measured = reading.com_velocity
-        worst = max(worst, float(np.abs(measured - expected).max()))
+        *_, info = env.step(rng.uniform(-1.0, 1.0, env.action_space.shape).astype(np.float32))
+        expected = velocity(base._reading.q, base._reading.qd)
+        worst = max(worst, float(np.abs(info["com_velocity"] - expected).max()))
     env.close()
     assert worst < 1e-6
 

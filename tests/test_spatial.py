@@ -247,26 +247,29 @@ def test_b3d_3link_is_balanced_by_its_planar_twin_alone():
 
 
 def test_the_planar_twin_lands_on_the_spatial_bodys_centre_of_mass_velocity():
-    """Falling from rest with 0.1 rad of pose noise, the twin's own reading of its centre of mass's speed
-    drifted 0.5 m/s from the body's within 0.1 s as the frontal hips swung the legs, and its landing servo
-    chased it: the projection it lands on moves its centre of mass as the body's."""
+    """Falling from rest with 0.1 rad of pose noise, the twin's own reading of its centre of mass's velocity
+    strays 0.5 m/s from the body's within 0.1 s as the frontal hips swing the legs: the projection its landing
+    servo is given moves its centre of mass as the body's."""
+    from bipeds.baselines.sagittal_twin import twin_parameters
+    from bipeds.urdf.kinematics import PlanarKinematics
     from bipeds.urdf.rotations import unturn
 
     env = gym.make("bipeds/B3D7Link-Drop-v0", vx_range=(0.0, 0.0), vy_range=(0.0, 0.0), vz_range=(0.0, 0.0))
     policy = reference_policy(env)
     base = env.unwrapped
+    twin = PlanarKinematics(twin_parameters(base.params), policy.planar.layout.joints)
+    n = len(policy.planar.layout.joints)
+    given = []
+    predict = policy.planar.predict
+    policy.planar.predict = lambda planar, *args: given.append(np.array(planar)) or predict(planar, *args)
     obs, _ = env.reset(seed=10)
-    n = len(policy._planar_joints)
     worst = 0.0
     for step in range(24):  # 0.2 s of the flight
-        observation = np.asarray(obs, float)
-        heading = policy.flight_headings(observation[None], np.array([step == 0]))[0]
-        planar = policy.projection(observation, heading, landing=True)
-        _, seen = policy._twin.center_of_mass(planar[:n], planar[n: 2 * n])
-        moving = unturn(heading) @ base._reading.com_velocity_3d
-        worst = max(worst, float(np.abs(seen - moving[[0, 2]]).max()))
-        action, _ = policy.predict(obs, episode_start=np.array([step == 0]))
-        obs, *_ = env.step(action)
+        heading = policy.flight_headings(np.asarray(obs, float)[None])[0]  # held since the start
+        moving = (unturn(heading) @ base._reading.com_velocity_3d)[[0, 2]]
+        obs, *_ = env.step(policy.predict(obs, episode_start=np.array([step == 0]))[0])
+        _, seen = twin.center_of_mass(given[-1][0, :n], given[-1][0, n: 2 * n])
+        worst = max(worst, float(np.abs(seen - moving).max()))
     env.close()
     assert not base._reading.pad_contact.any()  # still in flight
     assert worst < 1e-3
