@@ -142,7 +142,8 @@ class PinnedBody:
         return np.concatenate([R.T @ qd[3:6], R.T @ qd[:3], qd[FREE_BASE_VELOCITIES + np.array(self.free, dtype=int)]])
 
     def com_velocity(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """The centre of mass's world velocity (m/s), by differencing the kinematics along the rates."""
+        """The centre of mass's world velocity (m/s), by differencing the kinematics along the rates of the base
+        and the free joints (the held extension slides' rates are left out, as the pinned model holds them)."""
         step = 1e-6
         nu = self.velocity(q, qd)
         ahead = self.kinematics.center_of_mass(self.frames(self.moved(q, step * nu)))
