@@ -83,7 +83,6 @@ class SagittalTwinReference:
         model = planar_model(planar)
         self._planar_joints = tuple(j.name for j in model.movable_joints)
         self._twin = PlanarKinematics(planar, self._planar_joints)
-        self._spatial = PinnedBody(self.params, self.torque_joint_names)
         names = ([f"q_{j}" for j in self._planar_joints] + [f"qd_{j}" for j in self._planar_joints]
                  + [f"contact_{link.name}" for link in model.pads])
         driven = [j for j in model.body_joints if j.torque_driven]
@@ -121,6 +120,10 @@ class SagittalTwinReference:
             # the balance's frontal LQR, or a hop's after its stop (the twin's landing)
             self.frontal = SpatialReference(self.params, base.observation_names, self.torque_joint_names,
                                              self._limits, base.dt, frontal_only=True)
+        # the body whose centre of mass a landing's projection reads: the frontal LQR's where there is one
+        lands = self._lands or (hopping and base.task.stop_time is not None)
+        self._spatial = None if not lands else (self.frontal.body if self.frontal is not None
+                                                else PinnedBody(self.params, self.torque_joint_names))
         self.planes = "sagittal (the planar twin's controller)" + (" and frontal" if frontal else "")
         self._headings = []  # per environment, the held flight heading (flight_headings)
 

@@ -233,8 +233,8 @@ class Body:
         contacts come from ``thesis_pads`` (a :class:`~bipeds.envs.contact.ThesisPads`) when given."""
         states = self._joint_states(self.id, self.movable)
         # forward kinematics recomputed: without it PyBullet gives the link frames of the start of the last
-        # substep, and turns the links' velocities into the world by them (under full-scale random actions the
-        # centre of mass's velocity was then up to 0.7 m/s off the state reached, a link up to 7 cm)
+        # substep and turns the links' velocities into the world by them, off the state reached by up to
+        # 0.7 m/s (the centre of mass) and 7 cm (a link) under full-scale random actions
         links = self._link_states(self.id, self._read_links, computeLinkVelocity=1, computeForwardKinematics=1)
         n = len(self._mass_links)
         centres = [links[k][0] for k in range(n)]
