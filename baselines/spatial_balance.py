@@ -1,7 +1,7 @@
 """The spatial bodies' sagittal and frontal LQRs on their pinned model (5.11, 6.4).
 
 On the ground the body is balanced about its upright pose standing on all its
-pads by state feedback on the pinned model of :mod:`bipeds.urdf.pinned`: one
+pads, the knees of a pelvis body bent by ``KNEE_BEND``, by state feedback on the pinned model of :mod:`bipeds.urdf.pinned`: one
 steady-state LQR (5.2.1, ``control.dlqr`` at the control period) for the
 sagittal part of the model and one for the frontal part, each computed from
 that part's own linearisation, never copied.  Modes no input can reach (a point
@@ -53,6 +53,11 @@ AIRBORNE_TIME = 0.15  # s without pad contact before the body counts as airborne
 # and the waist and frontal hips chattered at the control rate until it fell (0.3 m drops with 0.02 rad of pose
 # noise, seeds 0-5: b3d-8link and b3d-10link 0 -> 6 of 6; random drops, seeds 0-19: b3d-8link 0 -> 5)
 LANDING_BLEND = 0.1
+# rad the knees bend (about the world's +y, knees ahead) in the stance the pelvis bodies balance about and land
+# on.  Straight, a landing's impact bounced them off their pads, the LQR linearised at straight knees had little
+# hold on them, and they folded, either way, until a shank touched (random drops, seeds 0-19: b3d-8link 10 -> 14,
+# b3d-8link-17dof 4 -> 11, b3d-10link 2 -> 5)
+KNEE_BEND = 0.3
 
 
 def controllable_subspace(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -104,7 +109,7 @@ class SpatialReference:
         self.torque_joint_names = tuple(torque_joint_names)
         self.limits = np.asarray(torque_limits, dtype=float)
         self.body = PinnedBody(params, self.torque_joint_names)
-        self.model = pinned_model(params, self.torque_joint_names)
+        self.model = pinned_model(params, self.torque_joint_names, 0.0 if frontal_only else KNEE_BEND)
         names = list(observation_names)
         self._n_q = sum(n.startswith("q_") for n in names)
         self._n_qd = sum(n.startswith("qd_") for n in names)

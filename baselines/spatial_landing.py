@@ -1,6 +1,7 @@
 """Flight and landing of a spatial body: the 5.6.2 foot placement in both planes.
 
-In flight the feet are servoed to where the landing ends balanced.  The centre of
+In flight the feet are servoed to where the landing ends balanced, the knees bent as in the stance
+``q0`` the body balances about.  The centre of
 gravity falls on its parabola; the touchdown angle of the virtual leg (eqs 5.7-5.19,
 :func:`~bipeds.baselines.landing.touchdown_angle`) is solved in the vertical plane of
 the centre of gravity's horizontal velocity, so the feet's centre lands ``l_cg
@@ -58,6 +59,9 @@ class FlightServo:
         self.l_cg = float(com[2] - pads[:, 2].min())
         hips = [n for n in self.torque_joint_names if self._role[n] == "sagittal_hip"]
         self._hips = hips
+        # the stance's knees and the hips' turns that keep a bent leg's foot under its hip (``q0``'s)
+        self._stance = np.array([q0[self._column[n]] if self._role[n] in ("sagittal_hip", "knee") else 0.0
+                                 for n in self.torque_joint_names])
         # the sagittal hip of each joint's leg (its link's side); none for a joint off the legs
         self._hip_of = {n: next((h for h in hips if child[h].side == child[n].side), None)
                         for n in self.torque_joint_names}
@@ -89,7 +93,7 @@ class FlightServo:
         middle = np.mean(list(hips.values()), axis=0)
         up = (quaternion_matrix(q[3:7]) @ self.body.params.rest_rotation.T)[:, 2]
         body_pitch, body_roll = math.atan2(up[0], up[2]), math.atan2(-up[1], up[2])
-        goals = np.zeros(len(self.torque_joint_names))
+        goals = self._stance.copy()
         for k, name in enumerate(self.torque_joint_names):
             axis, role, hip = self._axis[name], self._role[name], self._hip_of[name]
             if hip is None:
@@ -98,7 +102,7 @@ class FlightServo:
             sagittal, frontal = (max(-MAX_LEG_ANGLE, min(MAX_LEG_ANGLE, math.asin(max(-1.0, min(1.0, v)))))
                                  for v in reach)
             if role == "sagittal_hip":  # a turn by phi about +-y swings the foot back / forward by L phi
-                goals[k] = -(sagittal + body_pitch) / axis[1]
+                goals[k] -= (sagittal + body_pitch) / axis[1]
             elif role == "frontal_hip":  # a turn by phi about +-x swings the foot to -+y
                 goals[k] = (frontal - body_roll) / axis[0]
             elif role == "ankle":  # the foot level: its pitch is the body's plus the leg's joints'

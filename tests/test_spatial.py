@@ -161,17 +161,53 @@ def test_a_body_tipped_sideways_has_fallen():
     env.close()
 
 
-@pytest.mark.parametrize("body", ["b3d-3link", "b3d-5link", "b3d-8link-17dof", "m3d-3link"])
-def test_the_pinned_model_agrees_with_pybullets_inverse_dynamics(body):
+@pytest.mark.parametrize("body, knee_bend", [("b3d-3link", 0.0), ("b3d-5link", 0.0), ("b3d-8link-17dof", 0.0),
+                                             ("b3d-8link-17dof", 0.3), ("b3d-10link", 0.3), ("m3d-3link", 0.0)])
+def test_the_pinned_model_agrees_with_pybullets_inverse_dynamics(body, knee_bend):
     params = RECORDS[body].parameters
     joints = tuple(j.name for j in params.model().body_joints if j.torque_driven and not j.passive
                    and j.role != "extension")
-    model = pinned_model(params, joints)
+    model = pinned_model(params, joints, knee_bend)
     assert model.gravity_residual < 1e-6
     mirror = PinnedBody(params, joints).mirror(model.q0)
     P = model.null_space.T @ mirror @ model.null_space
     assert np.abs(P @ model.mass - model.mass @ P).max() < 1e-9  # the planes separate
     assert np.abs(P @ model.stiffness - model.stiffness @ P).max() < 1e-4
+
+
+@pytest.mark.parametrize("body", ["b3d-8link", "b3d-10link"])
+def test_a_bent_stance_stands_its_feet_level_on_the_straight_footprint(body):
+    params = RECORDS[body].parameters
+    joints = tuple(j.name for j in params.model().body_joints if j.torque_driven and not j.passive)
+    pinned = PinnedBody(params, joints)
+    straight, bent = pinned.standing(), pinned.standing(0.3)
+    frames = pinned.frames(bent)
+    axes = pinned.kinematics.joint_axes(frames)
+    roles = {j.name: j.role for j in pinned.model.joints}
+    knees = [k for k, name in enumerate(pinned.joint_names) if roles[name] == "knee"]
+    assert len(knees) == 2
+    child = {link.joint.name: link.name for link in pinned.model.links if link.joint is not None}
+    parent = {link.name: link.joint.parent for link in pinned.model.links if link.joint is not None}
+    for k in knees:  # bent 0.3 rad about the world's +y: the shank turned back, the knee ahead of the hip
+        name = pinned.joint_names[k]
+        assert bent[7 + k] * axes[name][1] == pytest.approx(0.3)
+        shank, thigh = child[name], parent[child[name]]
+        assert frames[shank][0, 3] > frames[thigh][0, 3] + 0.05
+    pads = pinned.pads(bent)
+    assert np.abs(pads[:, 2]).max() < 1e-9  # every pad on the ground: both feet level
+    np.testing.assert_allclose(pads[:, :2], pinned.pads(straight)[:, :2], atol=1e-6)
+    assert pinned.kinematics.center_of_mass(frames)[2] < pinned.kinematics.center_of_mass(pinned.frames(straight))[2]
+
+
+@pytest.mark.parametrize("body, seeds", [("B3D8Link", (2, 8)), ("B3D8Link17DOF", (0, 2)), ("B3D10Link", (0, 2))])
+def test_pelvis_bipeds_land_random_drops_on_bent_knees(body, seeds):
+    """Balanced about straight knees, these drops fell: the impact bounced the body off its pads or the knees
+    folded until a shank or the body touched."""
+    env = gym.make(f"bipeds/{body}-Drop-v0")
+    policy = reference_policy(env)
+    outcomes = [run_episode(env, policy, seed)[0].is_success for seed in seeds]
+    env.close()
+    assert all(outcomes)
 
 
 @pytest.mark.parametrize("env_id", [f"bipeds/{b}-Balance-v0" for b in SPATIAL])

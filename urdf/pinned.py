@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 
 from bipeds.urdf.dynamics import BodyDynamics
 from bipeds.urdf.kinematics import TreeKinematics
@@ -156,20 +157,49 @@ class PinnedBody:
         joints = q[FREE_BASE_POSITIONS + np.array(self.free, dtype=int)]
         return self.kinematics.total_mass * GRAVITY * com[2] + 0.5 * float(self.springs @ joints**2)
 
-    def standing(self) -> np.ndarray:
-        """The upright equilibrium: every joint at zero, the base turned by its rest rotation, the lowest
-        pads' centres at z = 0 under the origin's vertical."""
+    def standing(self, knee_bend: float = 0.0) -> np.ndarray:
+        """The upright equilibrium: the base turned by its rest rotation, every joint at zero but the
+        knees, bent by ``knee_bend`` (rad about the world's +y: the knee ahead of its hip and ankle), each
+        knee's leg turned at its sagittal hip and ankle so that its foot stands level where the straight
+        leg's does; the lowest pads' centres at z = 0 under the origin's vertical."""
         q = np.zeros(FREE_BASE_POSITIONS + len(self.joint_names))
         R = self.params.rest_rotation
         q[3:7] = quaternion_of(R)
         q[:3] = R @ self.base_com
+        if knee_bend:
+            q = self._bent_legs(q, knee_bend)
         pads = self.pads(q)
         q[:3] -= (pads[:, 0].mean(), pads[:, 1].mean(), pads[:, 2].min())
         return q
 
+    def _bent_legs(self, q: np.ndarray, knee_bend: float) -> np.ndarray:
+        """``q`` with every knee bent by ``knee_bend`` and its leg's sagittal hip and ankle solved (least
+        squares) for a level foot over the straight leg's footprint (see :meth:`standing`)."""
+        spec = {j.name: j for j in self.model.joints}
+        side = {link.joint.name: link.side for link in self.model.links if link.joint is not None}
+        axes = self.kinematics.joint_axes(self.frames(q))
+        column = {name: FREE_BASE_POSITIONS + k for k, name in enumerate(self.joint_names)}
+        straight = self.pads(q)
+        bent = q.copy()
+        for knee in (n for n in self.joint_names if spec[n].role == "knee"):
+            leg = [n for n in self.joint_names if side[n] == side[knee] and spec[n].role in ("sagittal_hip", "ankle")]
+            foot = np.array([pad.side == side[knee] for pad in self.model.pads])
+            bent[column[knee]] = knee_bend / axes[knee][1]
+
+            def footprint_error(angles, leg=leg, foot=foot):
+                trial = bent.copy()
+                trial[[column[n] for n in leg]] = angles
+                pads = self.pads(trial)[foot]
+                return [pads[:, 0].mean() - straight[foot, 0].mean(), pads[:, 2].max() - pads[:, 2].min()]
+
+            solved = scipy.optimize.least_squares(footprint_error, np.zeros(len(leg)), xtol=1e-12, ftol=1e-12)
+            bent[[column[n] for n in leg]] = solved.x
+        return bent
+
     # -- the pinned model -----------------------------------------------------------------
-    def linearise(self) -> PinnedModel:
-        q0 = self.standing()
+    def linearise(self, knee_bend: float = 0.0) -> PinnedModel:
+        """The pinned model about :meth:`standing` with the knees bent by ``knee_bend``."""
+        q0 = self.standing(knee_bend)
         n_v = FREE_BASE_VELOCITIES + len(self.free)
         pinned = self.pads(q0)
 
@@ -279,10 +309,10 @@ def _plane(M, D, H, F, P, P_u, parity: float, driven: np.ndarray | None = None) 
 _MODELS: dict[str, PinnedModel] = {}
 
 
-def pinned_model(params, torque_joints: tuple[str, ...]) -> PinnedModel:
-    """The pinned model of a spatial parameter set standing on all its pads (kept per parameter set:
-    a spatial set holds dicts, so it is keyed by its text)."""
-    key = repr((params, tuple(torque_joints)))
+def pinned_model(params, torque_joints: tuple[str, ...], knee_bend: float = 0.0) -> PinnedModel:
+    """The pinned model of a spatial parameter set standing on all its pads, its knees bent by
+    ``knee_bend`` (kept per parameter set: a spatial set holds dicts, so it is keyed by its text)."""
+    key = repr((params, tuple(torque_joints), float(knee_bend)))
     if key not in _MODELS:
-        _MODELS[key] = PinnedBody(params, torque_joints).linearise()
+        _MODELS[key] = PinnedBody(params, torque_joints).linearise(knee_bend)
     return _MODELS[key]
