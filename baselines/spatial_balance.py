@@ -56,7 +56,7 @@ LANDING_BLEND = 0.1
 # rad the knees bend (about the world's +y, knees ahead) in the stance the pelvis bodies balance about and land
 # on.  Straight, a landing's impact bounced them off their pads, the LQR linearised at straight knees had little
 # hold on them, and they folded, either way, until a shank touched (random drops, seeds 0-19: b3d-8link 10 -> 14,
-# b3d-8link-17dof 4 -> 11, b3d-10link 2 -> 5)
+# b3d-8link-17dof 4 -> 11, b3d-10link 2 -> 5; seeds 0-59: 24 -> 37, 12 -> 31, 8 -> 22)
 KNEE_BEND = 0.3
 
 
