@@ -1,7 +1,8 @@
 """The spatial bodies' sagittal and frontal LQRs on their pinned model (5.11, 6.4).
 
 On the ground the body is balanced about its upright pose standing on all its
-pads, the knees of a pelvis body bent by ``KNEE_BEND``, by state feedback on the pinned model of :mod:`bipeds.urdf.pinned`: one
+pads (a pelvis body's knees bent by ``KNEE_BEND``, and guarded from passing
+straight) by state feedback on the pinned model of :mod:`bipeds.urdf.pinned`: one
 steady-state LQR (5.2.1, ``control.dlqr`` at the control period) for the
 sagittal part of the model and one for the frontal part, each computed from
 that part's own linearisation, never copied.  Modes no input can reach (a point
@@ -36,6 +37,7 @@ import numpy as np
 import scipy.linalg
 
 from bipeds.baselines.spatial_landing import FlightServo
+from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.pinned import PinnedBody, PlaneModel, pinned_model
 from bipeds.urdf.rotations import quaternion_matrix, quaternion_of, unturn, yaw_of
@@ -58,6 +60,14 @@ LANDING_BLEND = 0.1
 # hold on them, and they folded, either way, until a shank touched (random drops, seeds 0-19: b3d-8link 10 -> 14,
 # b3d-8link-17dof 4 -> 11, b3d-10link 2 -> 5; seeds 0-59: 24 -> 37, 12 -> 31, 8 -> 22)
 KNEE_BEND = 0.3
+# rad of bend short of straight at which a guard pushes a bent knee back: a spring of KNEE_GUARD_FREQUENCY on the
+# inertia the knee drives, damped at KNEE_GUARD_DAMPING against straightening only.  The pinned model is linear
+# about the bent stance and cannot see a knee pass straight onto its other side, where it bends backwards and the
+# LQR's feedback no longer holds the body (random drops, seeds 0-59: b3d-8link 37 -> 41, b3d-8link-17dof
+# 31 -> 35, b3d-10link 22 -> 23)
+KNEE_GUARD = 0.15
+KNEE_GUARD_FREQUENCY = 30.0  # rad/s
+KNEE_GUARD_DAMPING = 0.8
 
 
 def controllable_subspace(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -146,6 +156,13 @@ class SpatialReference:
         self._ankles = [(row, np.flatnonzero([pad.side == side[name] for pad in self.body.model.pads]))
                         for row, name in enumerate(self.torque_joint_names)
                         if spec[name].role == "ankle" and self._flight_joints[row]]
+        # each bent knee: its row, its column in q, the sign of its world axis about y, its guard's gains
+        axes = self.body.kinematics.joint_axes(self.body.frames(self._q0))
+        column = {name: FREE_BASE_POSITIONS + k for k, name in enumerate(self.body.joint_names)}
+        self._knees = [(row, column[name], axes[name][1], inertias[row] * KNEE_GUARD_FREQUENCY**2,
+                        2.0 * KNEE_GUARD_DAMPING * KNEE_GUARD_FREQUENCY * inertias[row])
+                       for row, name in enumerate(self.torque_joint_names)
+                       if spec[name].role == "knee" and self._q0[column[name]] != 0.0]
         self._balance_cap = BALANCE_TORQUE_CAP * self.body.kinematics.total_mass * GRAVITY * self.flight.leg_length
         self.dt = dt
         self._sent = None  # per environment, the torques last sent (NaN at an episode's start or in flight)
@@ -245,10 +262,20 @@ class SpatialReference:
             if rocking:  # a foot on part of its sole: its ankle keeps it level, as in flight
                 torques = torques.copy()
                 torques[rocking] = self.flight.torques(q, qd)[rocking]
-            return torques
+            return torques + self.knee_guard(q, qd)
         sent[:] = np.nan
         self._grounded[row] = 0
         return self._flight_torques(q, qd)
+
+    def knee_guard(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The torques that push each bent knee back from within ``KNEE_GUARD`` of straight (none elsewhere)."""
+        guard = np.zeros(len(self.torque_joint_names))
+        for row, column, sign, stiffness, damping in self._knees:
+            bend = q[column] * sign
+            if bend < KNEE_GUARD:
+                straightening = min(0.0, qd[column - FREE_BASE_POSITIONS + FREE_BASE_VELOCITIES] * sign)
+                guard[row] = (stiffness * (KNEE_GUARD - bend) - damping * straightening) / sign
+        return guard
 
     def _flight_torques(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """The flight servo's torques on the joints it drives, none on the others."""

@@ -199,15 +199,40 @@ def test_a_bent_stance_stands_its_feet_level_on_the_straight_footprint(body):
     assert pinned.kinematics.center_of_mass(frames)[2] < pinned.kinematics.center_of_mass(pinned.frames(straight))[2]
 
 
-@pytest.mark.parametrize("body, seeds", [("B3D8Link", (2, 8)), ("B3D8Link17DOF", (0, 2)), ("B3D10Link", (0, 2))])
+@pytest.mark.parametrize("body, seeds", [("B3D8Link", (0, 2, 8)), ("B3D8Link17DOF", (0, 2)), ("B3D10Link", (0, 1, 2))])
 def test_pelvis_bipeds_land_random_drops_on_bent_knees(body, seeds):
     """Balanced about straight knees, these drops fell: the impact bounced the body off its pads or the knees
-    folded until a shank or the body touched."""
+    folded until a shank or the body touched.  On bent knees without the knee guard, B3D8Link's seed 0 and
+    B3D10Link's seed 1 fell: a knee passed straight and bent backwards."""
     env = gym.make(f"bipeds/{body}-Drop-v0")
     policy = reference_policy(env)
     outcomes = [run_episode(env, policy, seed)[0].is_success for seed in seeds]
     env.close()
     assert all(outcomes)
+
+
+def test_the_knee_guard_pushes_a_straightening_knee_back_to_its_bent_side():
+    from bipeds.baselines.spatial_balance import KNEE_GUARD
+
+    env = gym.make("bipeds/B3D8Link-Balance-v0")
+    policy = reference_policy(env)
+    env.close()
+    q0, qd = policy._q0.copy(), np.zeros(len(policy.body.dynamics.joint_names) + 6)
+    assert not policy.knee_guard(q0, qd).any()  # bent by KNEE_BEND: clear of the guard
+    rows = [k for k, name in enumerate(policy.torque_joint_names) if name.endswith("knee")]
+    columns = [7 + policy.body.joint_names.index(policy.torque_joint_names[k]) for k in rows]
+    bent_side = np.sign(q0[columns])
+    for bend in (KNEE_GUARD / 2, 0.0, -0.2):  # near straight, straight, and past it onto the other side
+        q = q0.copy()
+        q[columns] = bend * bent_side
+        guard = policy.knee_guard(q, qd)
+        assert (np.sign(guard[rows]) == bent_side).all()  # a torque that bends the knee back
+        assert not np.delete(guard, rows).any()
+    q = q0.copy()
+    q[columns] = 0.0
+    straightening = qd.copy()
+    straightening[[6 + c - 7 for c in columns]] = -bent_side
+    assert (np.abs(policy.knee_guard(q, straightening)[rows]) > np.abs(policy.knee_guard(q, qd)[rows])).all()
 
 
 @pytest.mark.parametrize("env_id", [f"bipeds/{b}-Balance-v0" for b in SPATIAL])
