@@ -156,7 +156,7 @@ class SpatialReference:
         self._ankles = [(row, np.flatnonzero([pad.side == side[name] for pad in self.body.model.pads]))
                         for row, name in enumerate(self.torque_joint_names)
                         if spec[name].role == "ankle" and self._flight_joints[row]]
-        # each bent knee: its row, its column in q, the sign of its world axis about y, its guard's gains
+        # each bent knee: its row, its column in q, its world axis's y-component (+-1), its guard's gains
         axes = self.body.kinematics.joint_axes(self.body.frames(self._q0))
         column = {name: FREE_BASE_POSITIONS + k for k, name in enumerate(self.body.joint_names)}
         self._knees = [(row, column[name], axes[name][1], inertias[row] * KNEE_GUARD_FREQUENCY**2,

@@ -1,14 +1,16 @@
 """Flight and landing of a spatial body: the 5.6.2 foot placement in both planes.
 
-In flight the feet are servoed to where the landing ends balanced, the knees bent as in the stance
-``q0`` the body balances about.  The centre of
-gravity falls on its parabola; the touchdown angle of the virtual leg (eqs 5.7-5.19,
+In flight the feet are servoed to where the landing ends balanced, on the stance
+``q0`` the body balances about (its knees, and the hips' turns that keep a bent
+leg's foot under its hip).  The centre of gravity falls on its parabola; the
+touchdown angle of the virtual leg (eqs 5.7-5.19,
 :func:`~bipeds.baselines.landing.touchdown_angle`) is solved in the vertical plane of
 the centre of gravity's horizontal velocity, so the feet's centre lands ``l_cg
 sin(theta)`` ahead of it along that velocity: its sagittal part sets the legs'
 sagittal hips, its frontal part the frontal hips.  Each leg's world angle in each
-plane follows from the offset and its length; its joint goal is that angle less the
-body link's tilt in the plane, and the feet are held level by their ankles.  The
+plane follows from the offset and its length; its joint goal is the stance's angle
+plus that angle less the body link's tilt in the plane, and the feet are held level
+by their ankles.  The
 servos are PD loops whose gains come from the inertia each joint drives in the free
 body (``1 / (M^-1)_jj``, PyBullet's mass matrix), at ``FLIGHT_FREQUENCY`` and
 ``FLIGHT_DAMPING``, capped for stability at the control period
@@ -105,11 +107,13 @@ class FlightServo:
                 goals[k] -= (sagittal + body_pitch) / axis[1]
             elif role == "frontal_hip":  # a turn by phi about +-x swings the foot to -+y
                 goals[k] = (frontal - body_roll) / axis[0]
-            elif role == "ankle":  # the foot level: its pitch is the body's plus the leg's joints'
+        for k, name in enumerate(self.torque_joint_names):
+            hip = self._hip_of[name]
+            if self._role[name] == "ankle" and hip is not None:  # the foot level: the body's pitch plus the leg's
                 leg = [n for n in self.torque_joint_names if self._hip_of[n] == hip and self._role[n] in
                        ("sagittal_hip", "knee")]
                 pitch = body_pitch + sum(goals[self.torque_joint_names.index(n)] * self._axis[n][1] for n in leg)
-                goals[k] = -pitch / axis[1]
+                goals[k] = -pitch / self._axis[name][1]
         return goals
 
     def torques(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:

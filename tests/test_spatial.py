@@ -162,7 +162,8 @@ def test_a_body_tipped_sideways_has_fallen():
 
 
 @pytest.mark.parametrize("body, knee_bend", [("b3d-3link", 0.0), ("b3d-5link", 0.0), ("b3d-8link-17dof", 0.0),
-                                             ("b3d-8link-17dof", 0.3), ("b3d-10link", 0.3), ("m3d-3link", 0.0)])
+                                             ("b3d-8link", 0.3), ("b3d-8link-17dof", 0.3), ("b3d-10link", 0.3),
+                                             ("m3d-3link", 0.0)])
 def test_the_pinned_model_agrees_with_pybullets_inverse_dynamics(body, knee_bend):
     params = RECORDS[body].parameters
     joints = tuple(j.name for j in params.model().body_joints if j.torque_driven and not j.passive
@@ -175,10 +176,13 @@ def test_the_pinned_model_agrees_with_pybullets_inverse_dynamics(body, knee_bend
     assert np.abs(P @ model.stiffness - model.stiffness @ P).max() < 1e-4
 
 
-@pytest.mark.parametrize("body", ["b3d-8link", "b3d-10link"])
-def test_a_bent_stance_stands_its_feet_level_on_the_straight_footprint(body):
-    params = RECORDS[body].parameters
-    joints = tuple(j.name for j in params.model().body_joints if j.torque_driven and not j.passive)
+@pytest.mark.parametrize("env_id, link_lengths", [("bipeds/B3D8Link-Balance-v0", None),
+                                                  ("bipeds/B3D10Link-Balance-v0", None),
+                                                  ("bipeds/B3D8Link-Balance-v0", {"left_thigh": 0.6, "left_shank": 0.4})])
+def test_a_bent_stance_stands_its_feet_level_on_the_straight_footprint(env_id, link_lengths):
+    env = gym.make(env_id, **({"link_lengths": link_lengths} if link_lengths else {}))
+    params, joints = env.unwrapped.params, env.unwrapped.torque_joint_names
+    env.close()
     pinned = PinnedBody(params, joints)
     straight, bent = pinned.standing(), pinned.standing(0.3)
     frames = pinned.frames(bent)
@@ -188,22 +192,43 @@ def test_a_bent_stance_stands_its_feet_level_on_the_straight_footprint(body):
     assert len(knees) == 2
     child = {link.joint.name: link.name for link in pinned.model.links if link.joint is not None}
     parent = {link.name: link.joint.parent for link in pinned.model.links if link.joint is not None}
-    for k in knees:  # bent 0.3 rad about the world's +y: the shank turned back, the knee ahead of the hip
-        name = pinned.joint_names[k]
-        assert bent[7 + k] * axes[name][1] == pytest.approx(0.3)
-        shank, thigh = child[name], parent[child[name]]
+    bends = [bent[7 + k] * axes[pinned.joint_names[k]][1] for k in knees]  # about the world's +y
+    assert bends[0] == pytest.approx(0.3)  # the first knee as asked, the other as its foot's height needs
+    assert bends[1] == pytest.approx(0.3) if link_lengths is None else abs(bends[1] - 0.3) > 1e-3
+    for k in knees:  # the shank turned back: the knee ahead of the hip
+        shank, thigh = child[pinned.joint_names[k]], parent[child[pinned.joint_names[k]]]
         assert frames[shank][0, 3] > frames[thigh][0, 3] + 0.05
     pads = pinned.pads(bent)
-    assert np.abs(pads[:, 2]).max() < 1e-9  # every pad on the ground: both feet level
+    assert np.abs(pads[:, 2]).max() < 1e-9  # every pad on the ground: both feet level, at one height
     np.testing.assert_allclose(pads[:, :2], pinned.pads(straight)[:, :2], atol=1e-6)
     assert pinned.kinematics.center_of_mass(frames)[2] < pinned.kinematics.center_of_mass(pinned.frames(straight))[2]
 
 
+def test_the_flight_servo_lands_on_the_bent_stance():
+    """At rest above the ground the flight's goals are the stance's: the knees bent, each foot level."""
+    env = gym.make("bipeds/B3D8Link-Drop-v0")
+    policy = reference_policy(env)
+    env.close()
+    flight, q = policy.flight, policy._q0.copy()
+    q[2] += 0.5
+    goals = flight.goals(q, np.zeros(3))
+    names = policy.torque_joint_names
+    for k, name in enumerate(names):
+        if name.endswith("knee"):
+            assert goals[k] == pytest.approx(q[flight._column[name]])
+    for side in ("left", "right"):  # the foot's pitch: the sum of its leg's sagittal turns
+        leg = [k for k, name in enumerate(names) if name.startswith(side) and name.split("_", 1)[1] in
+               ("hip", "knee", "ankle")]
+        assert len(leg) == 3
+        assert sum(goals[k] * flight._axis[names[k]][1] for k in leg) == pytest.approx(0.0, abs=1e-9)
+        assert goals[leg[1]] != 0.0
+
+
 @pytest.mark.parametrize("body, seeds", [("B3D8Link", (0, 2, 8)), ("B3D8Link17DOF", (0, 2)), ("B3D10Link", (0, 1, 2))])
 def test_pelvis_bipeds_land_random_drops_on_bent_knees(body, seeds):
-    """Balanced about straight knees, these drops fell: the impact bounced the body off its pads or the knees
-    folded until a shank or the body touched.  On bent knees without the knee guard, B3D8Link's seed 0 and
-    B3D10Link's seed 1 fell: a knee passed straight and bent backwards."""
+    """Balanced about straight knees, these drops fell (all but B3D10Link's seed 1): the impact bounced the
+    body off its pads or the knees folded until a shank or the body touched.  On bent knees without the knee
+    guard, B3D8Link's seed 0 and B3D10Link's seed 1 fell: a knee passed straight and bent backwards."""
     env = gym.make(f"bipeds/{body}-Drop-v0")
     policy = reference_policy(env)
     outcomes = [run_episode(env, policy, seed)[0].is_success for seed in seeds]

@@ -173,27 +173,37 @@ class PinnedBody:
         return q
 
     def _bent_legs(self, q: np.ndarray, knee_bend: float) -> np.ndarray:
-        """``q`` with every knee bent by ``knee_bend`` and its leg's sagittal hip and ankle solved (least
-        squares) for a level foot over the straight leg's footprint (see :meth:`standing`)."""
+        """``q`` with the first knee bent by ``knee_bend`` and its leg's sagittal hip and ankle solved (least
+        squares) for a level foot over the straight leg's footprint; every other leg's knee, hip and ankle
+        solved for the same, its foot at the first one's height (legs of unlike thigh and shank bend unlike).
+        ``ValueError`` where no solve stands the feet so (see :meth:`standing`)."""
         spec = {j.name: j for j in self.model.joints}
         side = {link.joint.name: link.side for link in self.model.links if link.joint is not None}
         axes = self.kinematics.joint_axes(self.frames(q))
         column = {name: FREE_BASE_POSITIONS + k for k, name in enumerate(self.joint_names)}
         straight = self.pads(q)
-        bent = q.copy()
+        bent, height = q.copy(), None
         for knee in (n for n in self.joint_names if spec[n].role == "knee"):
             leg = [n for n in self.joint_names if side[n] == side[knee] and spec[n].role in ("sagittal_hip", "ankle")]
             foot = np.array([pad.side == side[knee] for pad in self.model.pads])
-            bent[column[knee]] = knee_bend / axes[knee][1]
+            bent[column[knee]] = knee_bend / axes[knee][1]  # the knee's axis: +-y
+            if height is not None:
+                leg.append(knee)
 
-            def footprint_error(angles, leg=leg, foot=foot):
+            def footprint_error(angles, leg=leg, foot=foot, height=height):
                 trial = bent.copy()
                 trial[[column[n] for n in leg]] = angles
                 pads = self.pads(trial)[foot]
-                return [pads[:, 0].mean() - straight[foot, 0].mean(), pads[:, 2].max() - pads[:, 2].min()]
+                errors = [pads[:, 0].mean() - straight[foot, 0].mean(), *(pads[:, 2] - pads[:, 2].mean())]
+                return errors if height is None else [*errors, pads[:, 2].mean() - height]
 
-            solved = scipy.optimize.least_squares(footprint_error, np.zeros(len(leg)), xtol=1e-12, ftol=1e-12)
+            start = [bent[column[n]] for n in leg]
+            solved = scipy.optimize.least_squares(footprint_error, start, xtol=1e-15, ftol=1e-15, gtol=1e-15)
+            if np.abs(solved.fun).max() > 1e-6:  # m
+                raise ValueError(f"with its knees bent {knee_bend} rad, {self.params.name}'s {side[knee]} foot "
+                                 f"stands {np.abs(solved.fun).max():.2g} m off level or off its footprint")
             bent[[column[n] for n in leg]] = solved.x
+            height = self.pads(bent)[foot, 2].mean()
         return bent
 
     # -- the pinned model -----------------------------------------------------------------
