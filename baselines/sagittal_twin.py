@@ -154,7 +154,8 @@ class SagittalTwinReference:
         body = R @ self._rest.T
         turn = unturn(yaw_of(body) if heading is None else heading)
         hip = turn @ (q[:3] - lever)
-        hip_velocity = turn @ (qd[:3] - np.cross(qd[3:6], lever))
+        (wx, wy, wz), (lx, ly, lz) = qd[3:6].tolist(), lever.tolist()
+        hip_velocity = turn @ (qd[:3] - np.array([wy * lz - wz * ly, wz * lx - wx * lz, wx * ly - wy * lx]))  # w x lever
         up, rate = turn @ body[:, 2], turn @ qd[3:6]
         pitch = -math.atan2(up[0], up[2])  # the planar pitch turns about -y: positive leans back
         joints = dict(zip(self._joints, q[FREE_BASE_POSITIONS:]))

@@ -125,7 +125,8 @@ class SpatialReference:
         self._n_qd = sum(n.startswith("qd_") for n in names)
         self._n_servo = len([j for j in self.body.model.joints if j.role == "extension"])
         self.biped = bool(any(link.side for link in self.body.model.pads))
-        self._left = np.array([link.side == "left" for link in self.body.model.pads])
+        left = np.array([link.side == "left" for link in self.body.model.pads])
+        self._left_pads, self._right_pads = np.flatnonzero(left), np.flatnonzero(~left)
         spec = {j.name: j for j in self.body.model.joints}
         frontal = any(j.role.startswith("frontal") for j in self.body.model.joints if not j.passive)
         # the joints its flight servo drives: all, or beside another sagittal controller the frontal ones
@@ -148,6 +149,7 @@ class SpatialReference:
                                                        [np.zeros((k, m)), plane.basis.T]])
         self._q0 = self.model.q0
         self._pads0 = self.body.pads(self._q0)
+        self._centre0 = self._pads0[:, :2].sum(axis=0) / len(self._pads0)
         self._airborne_steps = max(1, int(round(AIRBORNE_TIME / dt)))
         self.flight = FlightServo(self.body, self._q0, self.torque_joint_names, dt)
         # each ankle and the pads of the foot it turns (its side's): the pinned model's ankle torque assumes a
@@ -208,9 +210,10 @@ class SpatialReference:
     def stance_state(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """(z, z_d): the reduced coordinates of the pinned model, relative to the stance (module docstring)."""
         pads = self.body.pads(q)
-        centre = pads[:, :2].mean(axis=0) - self._pads0[:, :2].mean(axis=0)
+        centre = pads[:, :2].sum(axis=0) / len(pads) - self._centre0
         if self.biped:
-            across = pads[self._left].mean(axis=0) - pads[~self._left].mean(axis=0)
+            left, right = self._left_pads, self._right_pads
+            across = pads[left].sum(axis=0) / len(left) - pads[right].sum(axis=0) / len(right)
             heading = math.atan2(-across[0], across[1])
         else:
             heading = yaw_of(quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T)

@@ -101,6 +101,11 @@ def test_tree_kinematics_is_pybullets_in_3d_and_the_planar_kinematics_projected(
         pybullet = _pybullet_frames(client, body.id)
         for link, T in pybullet.items():
             np.testing.assert_allclose(frames[link], T, atol=1e-6, err_msg=f"{name}: {link}")
+        in_order = kin.frames(np.array([dict(zip(body.joint_names, q))[n] for n in kin.joint_names]), base)
+        pads = kin.frames(dict(zip(body.joint_names, q)), base, pads_only=True)
+        assert all((in_order[link] == T).all() for link, T in frames.items())
+        assert {pad.name for pad in model.pads} <= set(pads) <= set(frames)
+        assert all((frames[link] == T).all() for link, T in pads.items())
         reading = body.read(-1)
         np.testing.assert_allclose(kin.center_of_mass(frames), reading.com_3d, atol=1e-6)
         np.testing.assert_allclose(kin.pad_positions(frames), reading.pad_positions_3d, atol=1e-6)

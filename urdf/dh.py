@@ -22,6 +22,7 @@ products of the table's transforms.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -176,12 +177,14 @@ class SpatialBody:
         return next(index[child] for child in self._distal(name, children)
                     if abs(self.rows[index[child]].a) + abs(self.rows[index[child]].d) > 1e-12)
 
-    @property
+    @functools.cached_property
     def rest_rotation(self) -> np.ndarray:
         """World rotation of the base frame (frame 6) when the base's rotations theta_1-theta_3 are zero:
         the identity for Tables 4.2-4.8, a turn for Tables 4.9-4.10 (their frame 6 has x up); a body
-        stands upright in PyBullet with its base turned by it."""
-        return self.frames()[self.rows[BASE_ROWS - 1].frame][:3, :3]
+        stands upright in PyBullet with its base turned by it (read-only: controllers read it every step)."""
+        rotation = self.frames()[self.rows[BASE_ROWS - 1].frame][:3, :3].copy()
+        rotation.setflags(write=False)
+        return rotation
 
     def model(self) -> BodyModel:
         """The body description: frame 6 the floating base, each later row a joint."""

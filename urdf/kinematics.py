@@ -61,31 +61,60 @@ class TreeKinematics:
     def __init__(self, model: BodyModel):
         self.model = model
         self.joint_names = tuple(j.name for j in model.movable_joints)
-        self._origins = {link.name: _origin(link.joint) for link in model.links if link.joint is not None}
-        # per link, parents first: (name, joint or None, parent, origin, kind, axis, its cross-product matrix)
+        self._column = {name: k for k, name in enumerate(self.joint_names)}
+        revolute = [link for link in model.links if link.joint is not None and link.joint.kind == "revolute"]
+        prismatic = [link for link in model.links if link.joint is not None and link.joint.kind == "prismatic"]
+        # Rodrigues' rotation as a 4x4 motion, I + sin K + (1 - cos) K^2, for every revolute joint at once
+        cross = np.zeros((len(revolute), 4, 4))
+        cross[:, :3, :3] = [_cross_matrix(link.joint.axis) for link in revolute]
+        self._revolute = (np.array([self._column[link.joint.name] for link in revolute], dtype=int), cross,
+                          cross @ cross)
+        self._prismatic = (np.array([self._column[link.joint.name] for link in prismatic], dtype=int),
+                           np.array([link.joint.axis for link in prismatic], float).reshape(-1, 3))
+        row = {link.name: ("revolute", k) for k, link in enumerate(revolute)}
+        row.update((link.name, ("prismatic", k)) for k, link in enumerate(prismatic))
+        # per link, parents first: (name, parent, origin, its joint's kind and row among that kind's; None: fixed)
         self._chain = tuple(
-            (link.name, None, None, None, None, None, None) if link.joint is None else
-            (link.name, link.joint.name, link.joint.parent, self._origins[link.name], link.joint.kind,
-             np.asarray(link.joint.axis, float), _cross_matrix(link.joint.axis))
+            (link.name, None, None, None) if link.joint is None else
+            (link.name, link.joint.parent, _origin(link.joint), row.get(link.name))
             for link in model.links)
+        pad_links = {pad.name for pad in model.pads}
+        parent = {link.name: link.joint.parent for link in model.links if link.joint is not None}
+        for name in list(pad_links):
+            while name in parent:
+                name = parent[name]
+                pad_links.add(name)
+        self._pad_chain = tuple(entry for entry in self._chain if entry[0] in pad_links)
         masses = [(link.name, link.inertial) for link in model.links if link.inertial and link.inertial.mass > 0]
         self._masses = [(name, inertial.mass, np.array([*inertial.com, 1.0])) for name, inertial in masses]
         self.total_mass = sum(m for _, m, _ in self._masses)
 
-    def frames(self, q, base: np.ndarray | None = None) -> dict[str, np.ndarray]:
-        """4x4 world transform of every link frame for joint values ``q`` (array or name -> value)."""
-        values = q if isinstance(q, dict) else dict(zip(self.joint_names, q))
+    def frames(self, q, base: np.ndarray | None = None, pads_only: bool = False) -> dict[str, np.ndarray]:
+        """4x4 world transform of every link frame for joint values ``q`` (array or name -> value; a joint
+        left out is at 0); ``pads_only``: only the pads' frames and those of the links they hang from."""
+        values = np.zeros(len(self.joint_names))
+        if isinstance(q, dict):
+            for name, value in q.items():
+                values[self._column[name]] = value
+        else:
+            q = np.asarray(q, float)[: len(values)]
+            values[: len(q)] = q
+        columns, cross, cross_squared = self._revolute
+        angles = values[columns][:, None, None]
+        motions = {"revolute": _IDENTITY4 + np.sin(angles) * cross + (1.0 - np.cos(angles)) * cross_squared}
+        columns, axes = self._prismatic
+        if len(columns):
+            motions["prismatic"] = np.tile(_IDENTITY4, (len(columns), 1, 1))
+            motions["prismatic"][:, :3, 3] = axes * values[columns][:, None]
         out = {}
-        for name, joint, parent, origin, kind, axis, cross in self._chain:
-            if joint is None:
+        for name, parent, origin, motion in self._pad_chain if pads_only else self._chain:
+            if parent is None:
                 out[name] = np.eye(4) if base is None else np.asarray(base, float)
-                continue
-            motion = _IDENTITY4.copy()
-            if kind == "revolute":
-                motion[:3, :3] = _rotation(axis, values.get(joint, 0.0), cross)
-            elif kind == "prismatic":
-                motion[:3, 3] = axis * values.get(joint, 0.0)
-            out[name] = out[parent] @ origin @ motion
+            elif motion is None:
+                out[name] = out[parent] @ origin
+            else:
+                kind, row = motion
+                out[name] = out[parent] @ origin @ motions[kind][row]
         return out
 
     def center_of_mass(self, frames: dict[str, np.ndarray]) -> np.ndarray:

@@ -90,6 +90,9 @@ class PinnedBody:
         self.dynamics = BodyDynamics(params)
         self.kinematics = TreeKinematics(self.model)
         self.joint_names = self.dynamics.joint_names
+        # each of the kinematics' joints' column in q
+        self._kinematic_columns = np.array([FREE_BASE_POSITIONS + self.joint_names.index(name)
+                                            for name in self.kinematics.joint_names], dtype=int)
         spec = {j.name: j for j in self.model.joints}
         self.held = [k for k, name in enumerate(self.joint_names) if spec[name].kind == "prismatic"]
         self.free = [k for k in range(len(self.joint_names)) if k not in self.held]
@@ -113,14 +116,14 @@ class PinnedBody:
                          (FREE_BASE_VELOCITIES + self.joint_names.index(name) for name in self.inputs)])
 
     # -- configuration ----------------------------------------------------------------
-    def frames(self, q: np.ndarray) -> dict[str, np.ndarray]:
+    def frames(self, q: np.ndarray, pads_only: bool = False) -> dict[str, np.ndarray]:
         R = quaternion_matrix(q[3:7])
         base = np.eye(4)
         base[:3, :3], base[:3, 3] = R, q[:3] - R @ self.base_com
-        return self.kinematics.frames(dict(zip(self.joint_names, q[FREE_BASE_POSITIONS:])), base)
+        return self.kinematics.frames(q[self._kinematic_columns], base, pads_only)
 
     def pads(self, q: np.ndarray) -> np.ndarray:
-        return self.kinematics.pad_positions(self.frames(q))
+        return self.kinematics.pad_positions(self.frames(q, pads_only=True))
 
     def moved(self, q: np.ndarray, delta: np.ndarray) -> np.ndarray:
         """``q`` displaced by ``delta`` (nu coordinates: base rotation, base translation, free joints)."""

@@ -9,9 +9,10 @@ import numpy as np
 
 def rotation_vector(R: np.ndarray) -> np.ndarray:
     """The axis-angle vector of a rotation matrix (log map)."""
-    cosine = max(-1.0, min(1.0, (np.trace(R) - 1.0) / 2.0))
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R).tolist()
+    cosine = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
     angle = math.acos(cosine)
-    skew = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    skew = np.array([r21 - r12, r02 - r20, r10 - r01])
     if angle < 1e-9:
         return skew / 2.0
     return angle / (2.0 * math.sin(angle)) * skew
@@ -28,7 +29,8 @@ def rotation_matrix(v: np.ndarray) -> np.ndarray:
 
 
 def quaternion_matrix(quaternion) -> np.ndarray:
-    x, y, z, w = quaternion
+    """The rotation matrix of a unit quaternion (x, y, z, w)."""
+    x, y, z, w = quaternion.tolist() if isinstance(quaternion, np.ndarray) else (float(v) for v in quaternion)
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
@@ -36,17 +38,19 @@ def quaternion_matrix(quaternion) -> np.ndarray:
 
 def quaternion_of(R: np.ndarray) -> np.ndarray:
     """The unit quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
-    trace = R[0, 0] + R[1, 1] + R[2, 2]
+    R = np.asarray(R).tolist()
+    trace = R[0][0] + R[1][1] + R[2][2]
     if trace > 0.0:
         s = 2.0 * math.sqrt(1.0 + trace)
-        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, s / 4.0]
+        q = [(R[2][1] - R[1][2]) / s, (R[0][2] - R[2][0]) / s, (R[1][0] - R[0][1]) / s, s / 4.0]
     else:
-        i = int(np.argmax(np.diag(R)))
+        diagonal = [R[0][0], R[1][1], R[2][2]]
+        i = diagonal.index(max(diagonal))
         j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * math.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        s = 2.0 * math.sqrt(1.0 + R[i][i] - R[j][j] - R[k][k])
         q = [0.0] * 4
-        q[i], q[j], q[k] = s / 4.0, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
-        q[3] = (R[k, j] - R[j, k]) / s
+        q[i], q[j], q[k] = s / 4.0, (R[j][i] + R[i][j]) / s, (R[k][i] + R[i][k]) / s
+        q[3] = (R[k][j] - R[j][k]) / s
     q = np.array(q)
     return q / np.linalg.norm(q)
 
