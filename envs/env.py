@@ -19,11 +19,11 @@ from bipeds.checks import checked_bool, checked_choice, checked_integer, checked
 from bipeds.console import quiet_client
 from bipeds.envs import posture
 from bipeds.envs.contact import CONTACT_MODELS, SpatialThesisPads, ThesisPads
-from bipeds.envs.registry import register_all, task_class, task_variant
+from bipeds.envs.registry import DEFAULT_DT, register_all, task_class, task_variant
 from bipeds.envs.tasks import lateral_offset
 from bipeds.envs.terrain import Terrain
 from bipeds.urdf.actuators import speed_envelope
-from bipeds.urdf.bodies import body_parameters
+from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.generate import body_urdf, urdf_path
 from bipeds.urdf.parameters import (EXTENSION_FORCE, EXTENSION_RANGE, GRAVITY, PAD_DAMPING, PAD_STIFFNESS,
                                     pad_torsion_lever)
@@ -123,8 +123,10 @@ class BipedEnv(gym.Env):
     quaternion), its ``qd`` with the base's world linear and angular velocity
     (``base_vx .. base_wz``), then the joints.
 
-    **Time**: physics steps of ``physics_dt`` seconds, ``frame_skip`` of them
-    per control step (``dt = physics_dt * frame_skip``).
+    **Time**: physics steps of ``physics_dt`` seconds (the body's: 1/240 s, 1/480 s
+    for the spatial bipeds on feet, ``record.FOOTED_PHYSICS_DT``), ``frame_skip`` of
+    them per control step (``dt = physics_dt * frame_skip``; by default as many as
+    make 1/120 s).  The actuators' speed envelope acts at every physics step.
 
     **Episode end**: ``terminated`` on a fall (a non-pad link touches the
     ground, or the body tips past ``posture.FALL_ANGLE``) unless
@@ -172,7 +174,7 @@ class BipedEnv(gym.Env):
     def __init__(self, body: str = "m2d-2link", task: str = "drop", *, variant: str | None = None,
                  render_mode: str | None = None,
                  mu=1.0, slope_deg=None, contact_model: str = "pybullet",
-                 physics_dt: float = 1.0 / 240.0, frame_skip: int = 2,
+                 physics_dt: float | None = None, frame_skip: int | None = None,
                  link_masses: dict | None = None, link_lengths: dict | None = None,
                  terminate_when_fallen: bool = True, reward_weights: dict | None = None,
                  torque_limits: dict | None = None, width: int = 320, height: int = 240, **task_kwargs):
@@ -183,8 +185,10 @@ class BipedEnv(gym.Env):
             raise RuntimeError("render_mode='human' opens PyBullet's GUI, which needs a display and none is set "
                                "(DISPLAY / WAYLAND_DISPLAY); use render_mode='rgb_array', or run under xvfb-run")
         contact_model = checked_choice("contact_model", contact_model, CONTACT_MODELS)
-        frame_skip = checked_integer("frame_skip", frame_skip, 1, 100)
-        physics_dt = checked_number("physics_dt", physics_dt, 1e-4, 0.02)
+        physics_dt = checked_number("physics_dt", record(body).physics_dt if physics_dt is None else physics_dt,
+                                    1e-4, 0.02)
+        frame_skip = checked_integer("frame_skip", max(1, round(DEFAULT_DT / physics_dt)) if frame_skip is None
+                                     else frame_skip, 1, 100)
         width, height = checked_integer("width", width, 16, 4096), checked_integer("height", height, 16, 4096)
         variant = task_variant(body, task) if variant is None else variant
         self.params = body_parameters(body, variant).with_changes(link_masses, link_lengths)
@@ -322,9 +326,9 @@ class BipedEnv(gym.Env):
         body = self.body
         n_torque = len(body.torque_joints)
         rates = self._reading.qd.tolist()
-        torques = speed_envelope([a * limit for a, limit in zip(action.tolist(), body.torque_limits.tolist())],
-                                 [rates[k] for k in self._torque_rates])
-        self._torques = np.array(torques)
+        asked = [a * limit for a, limit in zip(action.tolist(), body.torque_limits.tolist())]
+        torques = speed_envelope(asked, [rates[k] for k in self._torque_rates])
+        applied = np.array(torques)
         if body.servo_joints:
             stroke = action[n_torque:]
             targets = np.where(stroke < 0, -EXTENSION_RANGE[0], EXTENSION_RANGE[1]) * stroke
@@ -333,6 +337,9 @@ class BipedEnv(gym.Env):
                              velocityGains=self._servo_gains)
         pushed = self.task.push_force != 0.0
         for k in range(self.frame_skip):
+            if k:  # a motor's torque-speed curve holds at every physics step, not only where the action was chosen
+                torques = speed_envelope(asked, [state[1] for state in body.joint_states(body.torque_joints)])
+                applied += torques
             self._set_motors(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
             if body.passive_joints:  # 4.2.4's passive spring-dampers
                 self._set_motors(body.id, body.passive_joints, p.TORQUE_CONTROL, forces=body.spring_torques())
@@ -346,6 +353,7 @@ class BipedEnv(gym.Env):
             if self._pads is not None:
                 self._pads.apply(torques)
             self._step_simulation()
+        self._torques = applied / self.frame_skip  # the control step's mean torque on each joint
         self.time += self.dt
         reading = self._reading = body.read(self.ground, self._pads)
 

@@ -286,10 +286,15 @@ def test_full_scale_random_actions_topple_the_body_without_a_blow_up(env_id):
     physics blow-up, and the median one lasts the 0.3 s a standing body takes to topple.  The spatial
     bodies' joints stop at their ranges of motion (``bipeds.urdf.joint_ranges``): unlimited, 7, 19, 16
     and 12 of these four's 20 episodes blew up (median 0.17-0.23 s), a swung-out leg spinning about its axis."""
+    assert np.median(_random_episode_durations(env_id, range(20))) >= 0.3
+
+
+def _random_episode_durations(env_id: str, seeds) -> list[float]:
+    """The duration (s) of a uniform-random episode of ``env_id`` from each seed; none may blow up."""
     env = gym.make(env_id)
     try:
         durations = []
-        for seed in range(20):
+        for seed in seeds:
             env.reset(seed=seed)
             env.action_space.seed(seed)
             steps, done = 0, False
@@ -298,9 +303,55 @@ def test_full_scale_random_actions_topple_the_body_without_a_blow_up(env_id):
                 steps, done = steps + 1, terminated or truncated
             assert not info.get("termination_reason", "").startswith("physics blow-up"), (seed, info)
             durations.append(steps * env.unwrapped.dt)
-        assert np.median(durations) >= 0.3, durations
+        return durations
     finally:
         env.close()
+
+
+@pytest.mark.parametrize("env_id", ["bipeds/B3D8Link-Drop-v0", "bipeds/B3D8Link17DOF-Balance-v0",
+                                    "bipeds/B3D10Link-Balance-v0"])
+def test_the_pelvis_bodies_flail_without_a_blow_up(env_id):
+    """Issue 21: uniform random actions blew the pelvis bodies up at 1/240 s (the reference report's 100
+    episodes of drop and balance: b3d-8link 4 and 1, b3d-8link-17dof 2 and 3, b3d-10link 19 and 17, after a
+    median 0.06 s); at their 1/480 s physics step with the speed envelope held at every physics step, none of
+    these 30 does.
+    b3d-10link's last a median 0.23 s, each ending with the torso tipped past the fall angle (the waist bent
+    a median 0.56 rad of it)."""
+    assert np.median(_random_episode_durations(env_id, range(30))) >= (0.2 if "B3D10Link" in env_id else 0.3)
+
+
+def test_the_speed_envelope_holds_within_a_control_step():
+    """A full-scale ankle torque held over a long control step (24 physics steps) drives the light foot no
+    faster than the envelope's no-load speed; the envelope read once per control step let it reach 248 rad/s."""
+    from bipeds.urdf.actuators import NO_LOAD_SPEED
+
+    env = gym.make("bipeds/B2D7Link-Drop-v0", physics_dt=1 / 240, frame_skip=24).unwrapped
+    try:
+        env.reset(seed=0)
+        ankle = env.torque_joint_names.index("left_ankle")
+        action = np.zeros(env.action_space.shape, np.float32)
+        action[ankle] = 1.0
+        env.step(action)
+        assert abs(env._reading.qd[env._torque_rates[ankle]]) < 1.1 * NO_LOAD_SPEED
+    finally:
+        env.close()
+
+
+def test_the_physics_step_defaults_to_the_body_s_and_the_control_step_to_1_120_s():
+    """The spatial bipeds on feet step their physics at 1/480 s, the others at 1/240 s; a ``physics_dt`` given alone
+    keeps the control at 120 Hz (the registered time limits count control steps of 1/120 s)."""
+    for env_id, physics_dt, frame_skip in [("bipeds/B3D10Link-Balance-v0", 1 / 480, 4),
+                                           ("bipeds/B3D7Link-Balance-v0", 1 / 480, 4), ("bipeds/B3D5Link-Balance-v0", 1 / 240, 2),
+                                           ("bipeds/M2D2Link-Drop-v0", 1 / 240, 2)]:
+        env = gym.make(env_id).unwrapped
+        assert (env.physics_dt, env.frame_skip, env.dt) == (physics_dt, frame_skip, physics_dt * frame_skip)
+        env.close()
+    env = gym.make("bipeds/M2D2Link-Drop-v0", physics_dt=1 / 960).unwrapped
+    assert env.frame_skip == 8 and env.dt == pytest.approx(1 / 120)
+    env.close()
+    env = gym.make("bipeds/M2D2Link-Drop-v0", physics_dt=1 / 960, frame_skip=2).unwrapped
+    assert env.dt == pytest.approx(1 / 480)
+    env.close()
 
 
 def test_random_actions_that_whipped_a_knee_into_a_runaway_topple_the_body():

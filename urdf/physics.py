@@ -166,6 +166,10 @@ class Body:
         """The world axis of every movable joint with the body upright at rest."""
         return TreeKinematics(self.model).joint_axes(self._rest_frames())
 
+    def joint_states(self, joints) -> list[tuple]:
+        """PyBullet's state (position, rate, reaction, applied torque) of each of ``joints`` now."""
+        return self._joint_states(self.id, joints)
+
     def spring_torques(self) -> list[float]:
         """The passive joints' spring torques now, -k q (their dampers are the URDF's joint damping)."""
         states = self._joint_states(self.id, self.passive_joints)

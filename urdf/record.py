@@ -22,6 +22,11 @@ MONOPED_TASKS = {"drop": "Drop", "balance": "Balance", "slope_drop": "SlopeDrop"
                  "incline": "InclineHop", "stairs": "StairsHop"}
 SAGITTAL_BIPED_TASKS = {"drop": "Drop", "balance": "Balance", "walk": "Walk", "incline": "InclineWalk",
                         "stairs": "StairsWalk"}
+# the physics step (s) of the spatial bipeds on feet (b3d-7link and the pelvis bodies): their 0.2 kg feet and
+# 0.5 kg pelvis, between the ankles', hips' and waist's derived limits, whip to hundreds of rad/s under full-scale
+# random torques, and PyBullet's integration of the airborne body then runs away at 1/240 s (uniform random
+# actions on their balance: b3d-7link 4 of 1 000 episodes, b3d-10link 17 of 100; at 1/480 s none of 1 000)
+FOOTED_PHYSICS_DT = 1.0 / 480.0
 SPATIAL_TASKS = {"drop": "Drop", "balance": "Balance"}
 SPATIAL_BIPED_TASKS = {**SPATIAL_TASKS, "walk": "Walk", "incline": "InclineWalk"}
 SPATIAL_MONOPED_TASKS = {**SPATIAL_TASKS, "walk": "Hop", "incline": "InclineHop"}
@@ -120,6 +125,7 @@ class BodyRecord:
     lqr_weights: LqrWeights | None = None
     matching_monoped: str | None = None
     walking: WalkingTuning = WalkingTuning()
+    physics_dt: float = 1.0 / 240.0  # the env's default physics step (s); the control step stays 1/120 s
 
     @property
     def key(self) -> str:

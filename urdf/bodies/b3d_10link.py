@@ -14,7 +14,7 @@ from bipeds.urdf.bodies.b3d_8link import links
 from bipeds.urdf.bodies.b3d_8link_17dof import PADS, PASSIVE, leg
 from bipeds.urdf.dh import SpatialBody, SpatialLink
 from bipeds.urdf.parameters import HIP_HALF_WIDTH
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
+from bipeds.urdf.record import FOOTED_PHYSICS_DT, SPATIAL_TASKS, BodyRecord
 
 SHOULDER_HEIGHT, SHOULDER_HALF_WIDTH, ARM = 1.5, 0.2, 0.5  # m
 TORSO_ROW = 8
@@ -44,4 +44,5 @@ RECORD = BodyRecord(
         damping=0.1,
     ),
     tasks=SPATIAL_TASKS,
+    physics_dt=FOOTED_PHYSICS_DT,
 )

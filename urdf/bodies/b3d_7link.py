@@ -5,7 +5,7 @@ b2d-7link's (Table 6.11); the ankle height is the foot model's (4.2.4: no frame 
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import FORWARD, UP, SpatialBody, SpatialLink, foot_pads
 from bipeds.urdf.parameters import FOOT_HEEL, HIP_HALF_WIDTH
-from bipeds.urdf.record import SPATIAL_BIPED_TASKS, BodyRecord, SagittalTwin
+from bipeds.urdf.record import FOOTED_PHYSICS_DT, SPATIAL_BIPED_TASKS, BodyRecord, SagittalTwin
 
 THIGH, SHANK, FOOT = 0.5, 0.5, 0.3  # m
 
@@ -34,5 +34,6 @@ RECORD = BodyRecord(
         damping=0.1,
     ),
     tasks=SPATIAL_BIPED_TASKS,
+    physics_dt=FOOTED_PHYSICS_DT,
     sagittal_twin=SagittalTwin("5.11", "b2d-7link"),  # Table 6.11's links
 )

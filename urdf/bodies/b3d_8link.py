@@ -10,7 +10,7 @@ Table 4.9 translates the base in y, x, z and makes the hip the base and branchin
 from bipeds.urdf.bodies._spatial import HIP_BASE, row
 from bipeds.urdf.dh import FORWARD, UP, SpatialBody, SpatialLink, foot_pads
 from bipeds.urdf.parameters import FOOT_HEEL, HIP_HALF_WIDTH
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
+from bipeds.urdf.record import FOOTED_PHYSICS_DT, SPATIAL_TASKS, BodyRecord
 
 THIGH, SHANK, FOOT = 0.5, 0.5, 0.3  # L_3 = L_6, L_4 = L_7, m
 LATERAL = (0.0, 1.0, 0.0)
@@ -47,4 +47,5 @@ RECORD = BodyRecord(
         damping=0.1,
     ),
     tasks=SPATIAL_TASKS,
+    physics_dt=FOOTED_PHYSICS_DT,
 )

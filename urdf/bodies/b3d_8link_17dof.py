@@ -10,7 +10,7 @@ from bipeds.urdf.bodies._spatial import HIP_BASE, row
 from bipeds.urdf.bodies.b3d_8link import FOOT, SHANK, THIGH, links
 from bipeds.urdf.dh import SpatialBody, foot_pads
 from bipeds.urdf.parameters import HIP_HALF_WIDTH
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord
+from bipeds.urdf.record import FOOTED_PHYSICS_DT, SPATIAL_TASKS, BodyRecord
 
 FRONTAL_ANKLE = (10.0, 0.05)  # N m/rad, N m s/rad: damping ratio 0.57 on the free foot
 
@@ -42,4 +42,5 @@ RECORD = BodyRecord(
         damping=0.1,
     ),
     tasks=SPATIAL_TASKS,
+    physics_dt=FOOTED_PHYSICS_DT,
 )
