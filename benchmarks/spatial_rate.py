@@ -75,7 +75,8 @@ def raw_seconds(env, episodes: list[np.ndarray]) -> float:
                 client.setJointMotorControlArray(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=step)
                 if body.passive_joints:  # the passive ankles' springs, as the env applies them
                     client.setJointMotorControlArray(body.id, body.passive_joints, p.TORQUE_CONTROL,
-                                                     forces=body.spring_torques())
+                                                     forces=body.spring_torques(
+                                                         [s[0] for s in client.getJointStates(body.id, body.passive_joints)]))
                 client.stepSimulation()
             client.getJointStates(body.id, body.movable)
             client.getBasePositionAndOrientation(body.id)

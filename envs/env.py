@@ -248,6 +248,8 @@ class BipedEnv(gym.Env):
         self.torque_joint_names = self.body.torque_joint_names
         self._torques = np.zeros(len(self.body.torque_joints))
         self._torque_rates = [self.body.velocity_names.index(j) for j in self.torque_joint_names]  # in a reading's qd
+        self._passive_positions = [self.body.position_names.index(j) for j in self.body.passive_joint_names]  # its q
+        self._substep_joints = self.body.torque_joints + self.body.passive_joints  # read before each later physics step
         self._torso = self.body.body_link
         self._start_com = np.zeros(3)
         self._servo_forces = [EXTENSION_FORCE] * len(self.body.servo_joints)
@@ -325,9 +327,10 @@ class BipedEnv(gym.Env):
         action = self._check_action(action)
         body = self.body
         n_torque = len(body.torque_joints)
-        rates = self._reading.qd.tolist()
+        rates, positions = self._reading.qd.tolist(), self._reading.q.tolist()
         asked = [a * limit for a, limit in zip(action.tolist(), body.torque_limits.tolist())]
         torques = speed_envelope(asked, [rates[k] for k in self._torque_rates])
+        springs = body.spring_torques([positions[k] for k in self._passive_positions])
         applied = np.array(torques)
         if body.servo_joints:
             stroke = action[n_torque:]
@@ -337,12 +340,14 @@ class BipedEnv(gym.Env):
                              velocityGains=self._servo_gains)
         pushed = self.task.push_force != 0.0
         for k in range(self.frame_skip):
-            if k:  # a motor's torque-speed curve holds at every physics step, not only where the action was chosen
-                torques = speed_envelope(asked, [state[1] for state in body.joint_states(body.torque_joints)])
+            if k:  # a motor's torque-speed curve and the springs act at every physics step: one read for both
+                states = body.joint_states(self._substep_joints)
+                torques = speed_envelope(asked, [state[1] for state in states[:n_torque]])
+                springs = body.spring_torques([state[0] for state in states[n_torque:]])
                 applied += torques
             self._set_motors(body.id, body.torque_joints, p.TORQUE_CONTROL, forces=torques)
             if body.passive_joints:  # 4.2.4's passive spring-dampers
-                self._set_motors(body.id, body.passive_joints, p.TORQUE_CONTROL, forces=body.spring_torques())
+                self._set_motors(body.id, body.passive_joints, p.TORQUE_CONTROL, forces=springs)
             push = self.task.external_force(self.time + k * self.physics_dt) if pushed else 0.0
             if push and body.floating:  # horizontal, at the body link's centre of mass
                 self._push_spatial(push)

@@ -22,9 +22,8 @@ An actuator's torque also falls with speed, as a motor's does (``speed_envelope`
 turns (braking torque is whole at any speed).  The reference policies stay below the rated speed (their
 fastest joint, m2d-4link's knee on stairs, turns at 47 rad/s), so the envelope leaves them alone; it
 stops a random action from whipping a light shank or foot into a runaway.  The env applies it before
-every physics step, from the joints' rates then: applied at the control step's start only, it let a
-foot reach 248 rad/s within a long control step, and b2d-5link and b2d-7link blew up in 1-4 of 1 000
-random episodes (none now).
+every physics step, from the joints' rates then, so a full torque held through a long control step
+leaves a light foot near the no-load speed.
 """
 
 from __future__ import annotations

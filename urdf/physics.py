@@ -170,10 +170,10 @@ class Body:
         """PyBullet's state (position, rate, reaction, applied torque) of each of ``joints`` now."""
         return self._joint_states(self.id, joints)
 
-    def spring_torques(self) -> list[float]:
-        """The passive joints' spring torques now, -k q (their dampers are the URDF's joint damping)."""
-        states = self._joint_states(self.id, self.passive_joints)
-        return [-k * state[0] for k, state in zip(self.passive_stiffness, states)]
+    def spring_torques(self, angles) -> list[float]:
+        """The passive joints' spring torques at their ``angles`` (rad), -k q (their dampers are the URDF's
+        joint damping)."""
+        return [-k * angle for k, angle in zip(self.passive_stiffness, angles)]
 
     # -- configuration -------------------------------------------------------
     def pose_vector(self, position, rotation: np.ndarray, joints: dict[str, float] | None = None) -> np.ndarray:
