@@ -92,6 +92,7 @@ class HopState:
     liftoff_height: float = 0.0  # m, the centre of mass's height at the last liftoff
     highest: float = -math.inf  # m, the centre of mass's highest point in this flight
     goal_speed: float = 0.0  # m/s, the command reached at ACCELERATION from the last one
+    share: float = 1.0  # of the command, along the plane the hop is seen in (a spatial twin's: its heading's cosine)
     drift: float = 0.0  # m, the integral of the speed error (centre-of-mass speed minus goal)
     lander: MonopedReference | None = None  # the landing and balance reference, from a stop on
 
@@ -161,9 +162,10 @@ class HoppingReference:
         """Every environment's hop starts again from standing."""
         self._hops = []
 
-    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True, shares=None):
         """One action per observation row; each row (a vector env's environment) hops on its own state,
-        started again where ``episode_start`` says so."""
+        started again where ``episode_start`` says so; ``shares``: per row, the share of the command along
+        the plane the row is seen in (default 1)."""
         obs = np.asarray(observation, dtype=float)
         batch = obs.reshape(-1, obs.shape[-1])
         if len(self._hops) != len(batch):
@@ -173,6 +175,8 @@ class HoppingReference:
                 self._hops[k] = self._new_hop()
         actions = np.empty((len(batch), self.n_actions), np.float32)
         for k, row in enumerate(batch):
+            if shares is not None:
+                self._hops[k].share = float(shares[k])
             actions[k] = self._act(row, self._hops[k])
         return (actions if obs.ndim == 2 else actions[0]), state
 
@@ -229,7 +233,7 @@ class HoppingReference:
             cg, cg_velocity = self.kin.center_of_mass(q, qd)
             step = ACCELERATION * GRAVITY * self.dt
             hop.goal_speed += max(-step, min(step, self.command(hop.time) - hop.goal_speed))
-            error = float(cg_velocity[0]) - hop.goal_speed
+            error = float(cg_velocity[0]) - hop.share * hop.goal_speed
             if hop.phase != "start" and abs(error) <= DRIFT_BAND:  # no wind-up while starting or changing speed
                 hop.drift += error * self.dt
             frames = self.kin.frames(q, qd)
@@ -368,7 +372,7 @@ class HoppingReference:
     def _placement(self, q, cg, cg_velocity, hop: HopState) -> float:
         """The virtual leg's touchdown angle: the foot ``v T_s / 2 + K_v (v - v_d)`` ahead of the CG."""
         speed = float(cg_velocity[0])
-        ahead = (speed * self.stance_time(hop) / 2.0 + self.speed_gain * (speed - hop.goal_speed)
+        ahead = (speed * self.stance_time(hop) / 2.0 + self.speed_gain * (speed - hop.share * hop.goal_speed)
                  + DRIFT_GAIN * max(-MAX_DRIFT, min(MAX_DRIFT, hop.drift)))
         reach = (ahead + float(cg[0]) - float(q[0])) / self.touchdown_length
         return math.asin(max(-math.sin(MAX_LEG_ANGLE), min(math.sin(MAX_LEG_ANGLE), reach)))

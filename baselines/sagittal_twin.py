@@ -31,15 +31,21 @@ independently (5.11).  Here:
   sagittal plane is the body's own heading: nothing turns the body back to the
   task's heading (the bodies walking so have no hip yaw joint), so a drift of
   heading goes uncorrected.
-* **Hopping** (m3d-2link): the twin's Raibert controller (:mod:`bipeds.baselines.hopping`)
-  in the vertical plane along the task's heading, and Raibert's placement and attitude
-  across it on the frontal hip (:mod:`bipeds.baselines.spatial_hopping`); both planes
-  stay on the task's heading, whatever the body's yaw, so that a turned body still
-  hops along the line (planes turning with the body would feed its yaw back
-  through the sideways placement).
+* **Hopping** (the spatial monopeds): the twin's Raibert controller (:mod:`bipeds.baselines.hopping`)
+  in a vertical plane, and Raibert's placement and attitude across it on the frontal hip
+  (:mod:`bipeds.baselines.spatial_hopping`).  Nothing turns the body about the vertical (no
+  leg has a yaw joint).  A jointed leg's knee bends in the body's own sagittal plane, so its
+  planes lie along the body's heading (in flight, the one it left the ground with) and the
+  commanded velocity along the task's heading is resolved into them (its cosine share
+  forward, its sine share sideways): its hops turn the light body by turns (the knee's and
+  the frontal hip's axes tilt as the leg swings), and a body turned off the line hops along
+  it with its foot placed obliquely (on planes along the task's heading the twin read a
+  turned body's knee as bending in that plane, and m3d-3link fell within 3-7 s).  The
+  telescoping leg (m3d-2link) bends nowhere, and its planes stay on the task's heading: so
+  its yaw stays within about 1 rad at 0.8 m/s, where on the body's planes it grew to
+  1-2.8 rad and 4 of 20 seeds fell.
   After a ``stop_time`` the twin lands and the frontal LQR balances as in a drop, from the flight it
-  lands in: the sagittal plane is then a drop's (the heading held through the flight, then the
-  body's own).
+  lands in.
 """
 
 from __future__ import annotations
@@ -111,9 +117,11 @@ class SagittalTwinReference:
         self._sagittal_rows = [self.torque_joint_names.index(n) for n in torque_names]
         self.frontal = self.stepping = self.hopping = None
         frontal = any(spec[n].role.startswith("frontal") for n in self.torque_joint_names)
-        if hopping:  # both planes on the task's heading until a stop lands (module docstring)
+        if hopping:  # a jointed leg's planes on the body's heading, the telescoping leg's on the task's
             self._task_heading = base.task.heading
-            self.hopping = FrontalHopping(self.params, self.torque_joint_names, base.dt, self.planar.speed_gain)
+            self._body_planes = self.planar.extension is None
+            self.hopping = FrontalHopping(self.params, self.torque_joint_names, base.dt, self.planar.speed_gain,
+                                          jointed=self._body_planes)
         elif base.task.walks and any(spec[n].role == "frontal_hip" for n in self.torque_joint_names):
             self.stepping = FrontalStepping(self.params, self.torque_joint_names, base.dt)
         if frontal and self.stepping is None and (not hopping or base.task.stop_time is not None):
@@ -198,13 +206,21 @@ class SagittalTwinReference:
         batch = observation.reshape(-1, observation.shape[-1])
         headings = self.flight_headings(batch, episode_start)
         landing = [self._lands] * len(batch)
-        if self.hopping is not None:  # the task's heading; from a stop's landing on, a drop's
+        shares = None
+        if self.hopping is not None:
             starting = (np.zeros(len(batch), bool) if episode_start is None
                         else np.asarray(episode_start, dtype=bool).reshape(-1))
             landing = [self.planar.lands(k, len(batch)) and not starting[k] for k in range(len(batch))]
-            headings = [held if lands else self._task_heading for held, lands in zip(headings, landing)]
+            headings = [self.heading(o) if held is None else held for held, o in zip(headings, batch)]
+            if not self._body_planes:  # the task's heading; from a stop's landing on, a drop's
+                headings = [held if lands else self._task_heading for held, lands in zip(headings, landing)]
+            turns = [self._task_heading - heading for heading in headings]
+            shares = [math.cos(turn) for turn in turns]
         planar = np.array([self.projection(o, h, lands) for o, h, lands in zip(batch, headings, landing)])
-        planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)
+        if shares is None:
+            planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)
+        else:
+            planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic, shares=shares)
         planar_actions = planar_actions.reshape(len(batch), -1)
         n = len(self._planar_limits)
         signs = np.array(list(self._sign.values()))
@@ -219,7 +235,8 @@ class SagittalTwinReference:
             hop = self.planar.phase(k) if self.hopping is not None else None
             if hop is not None and hop.phase != "landing":
                 q, qd = obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd]
-                torques += self.hopping.torques(q, qd, headings[k], hop.phase, self.planar.stance_time(hop), k)
+                torques += self.hopping.torques(q, qd, headings[k], hop.phase, self.planar.stance_time(hop), k,
+                                                math.sin(turns[k]) * hop.goal_speed)
             elif self.frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
                 torques += self.frontal.torques(obs, k)
             if self.stepping is not None:

@@ -7,21 +7,27 @@ sideways.  The sagittal plane hops by the planar twin's controller
 (:mod:`bipeds.baselines.hopping` through :mod:`bipeds.baselines.sagittal_twin`:
 thrust, forward placement, pitch); this is the other plane, on the frontal hip:
 
-* **placement**, in flight: the foot lands ``y_d T_s / 2 + K_v y_d +
+* **placement**, in flight: the foot lands ``y_d T_s / 2 + K_v (y_d - u) +
   DRIFT_GAIN y`` to the left of the centre of mass, with ``y_d`` the sideways
-  speed, ``T_s`` the last stance's duration (the twin's), ``K_v`` the twin's
-  speed gain and ``y`` the sideways distance hopped since the start (the
-  integral of the sideways speed, the twin's drift term with a command of 0);
-  the frontal hip servoes the leg's angle across the heading (measured from
-  the foot, so that the sagittal hip's share of a body turned off the
-  heading counts too) to it, a PD at the twin's ``FLIGHT_FREQUENCY`` on the
-  leg's inertia about the hip;
+  speed, ``u`` the command's share across the plane (the task's heading is
+  the plane's only while the body faces it), ``T_s`` the last stance's
+  duration (the twin's), ``K_v`` the twin's speed gain and ``y`` the integral
+  of the sideways speed error (the twin's drift term); the frontal hip servoes
+  the leg's angle across the plane (measured from the foot) to it, a PD at
+  the twin's ``FLIGHT_FREQUENCY``: on a jointed leg, on the inertia the hip
+  drives now with the rest of the body free (1 / (M^-1)_jj; swung fore or
+  aft, the hip's axis tilts towards the vertical, about which the light body
+  turns, and that inertia falls to a third: a PD on the leg's inertia rang at
+  the control rate and turned the body at +-8 rad/s by turns); on the
+  telescoping leg, on the leg's inertia about the hip at standing (on the
+  free body's, m3d-2link fell on 1 of 8 seeds at 0.8 m/s, none before);
 * **attitude**, in stance: the frontal hip holds the body link upright across
   the heading, a PD at the twin's ``ATTITUDE_FREQUENCY`` on the inertia of
   everything the leg carries about the hip.
 
-The heading is the one the twin's plane lies along.  Nothing turns the body
-about the vertical (the leg has no yaw joint), as on Raibert's machine.
+The heading is the one the twin's plane lies along, the body's own.  Nothing
+turns the body about the vertical (the leg has no yaw joint), as on Raibert's
+machine: a body turned off the task's heading places its foot obliquely.
 """
 
 from __future__ import annotations
@@ -41,8 +47,8 @@ from bipeds.urdf.pinned import PinnedBody
 class FrontalHopping:
     """Frontal-hip torques for a hopping spatial monoped (module docstring)."""
 
-    def __init__(self, params, torque_joint_names, dt: float, speed_gain: float):
-        """``speed_gain``: the twin's ``K_v`` (s)."""
+    def __init__(self, params, torque_joint_names, dt: float, speed_gain: float, jointed: bool):
+        """``speed_gain``: the twin's ``K_v`` (s); ``jointed``: the leg bends at a knee (module docstring)."""
         self.body = PinnedBody(params, tuple(torque_joint_names))
         self.params, self.dt = params, dt
         self.torque_joint_names = tuple(torque_joint_names)
@@ -63,13 +69,18 @@ class FrontalHopping:
         self.link = child.name
         point = frames[child.name][:3, 3]
         carried = inertia_about(model, frames, lambda link: link.name not in leg, point, axis)
-        swung = inertia_about(model, frames, lambda link: link.name in leg, point, axis)
+        self.jointed = jointed
+        self._leg_inertia = inertia_about(model, frames, lambda link: link.name in leg, point, axis)
         w, z = ATTITUDE_FREQUENCY, ATTITUDE_DAMPING
         self.attitude_gains = capped_gains(carried * w * w, 2 * z * w * carried, carried, dt)
-        w = FLIGHT_FREQUENCY
-        self.swing_gains = capped_gains(swung * w * w, 2 * w * swung, swung, dt)
         self.speed_gain = speed_gain
         self._drift: np.ndarray | None = None  # per environment, the sideways distance hopped (m)
+
+    def swing_gains(self, q: np.ndarray) -> tuple[float, float]:
+        """The flight servo's (kp, kd) at ``q`` (module docstring)."""
+        inertia = float(self.body.joint_inertias(q)[self.row]) if self.jointed else self._leg_inertia
+        w = FLIGHT_FREQUENCY
+        return capped_gains(inertia * w * w, 2 * w * inertia, inertia, self.dt)
 
     def reset(self) -> None:
         """Forget every environment's drift."""
@@ -83,33 +94,32 @@ class FrontalHopping:
             self._drift[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
 
     def torques(self, q: np.ndarray, qd: np.ndarray, heading: float, phase: str, stance_duration: float,
-                row: int) -> np.ndarray:
+                row: int, command: float = 0.0) -> np.ndarray:
         """The frontal hip's torque (``torque_joint_names`` order, zero elsewhere) for environment ``row``:
-        ``phase`` the twin's hop phase (:class:`~bipeds.baselines.hopping.HopState`), ``stance_duration``
-        the last stance's (s)."""
+        ``heading`` the plane's, ``phase`` the twin's hop phase (:class:`~bipeds.baselines.hopping.HopState`),
+        ``stance_duration`` the last stance's (s), ``command`` the commanded speed to the plane's left (m/s)."""
         out = np.zeros(len(self.torque_joint_names))
         across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
         roll, roll_rate = frontal_angle(q, qd, self.params.rest_rotation, heading)
         speed = float(self.body.com_velocity(q, qd) @ across)
-        if phase != "start" and abs(speed) <= DRIFT_BAND:  # as the twin's: no wind-up while starting
-            self._drift[row] += speed * self.dt
+        error = speed - command
+        if phase != "start" and abs(error) <= DRIFT_BAND:  # as the twin's: no wind-up while starting
+            self._drift[row] += error * self.dt
         if phase != "flight":
             kp, kd = self.attitude_gains
             out[self.row] = self.sign * (kp * roll + kd * roll_rate)
             return out
         frames = self.body.frames(q)
         com = self.body.kinematics.center_of_mass(frames)
-        aside = (speed * stance_duration / 2.0 + self.speed_gain * speed
+        aside = (speed * stance_duration / 2.0 + self.speed_gain * error
                  + DRIFT_GAIN * max(-MAX_DRIFT, min(MAX_DRIFT, float(self._drift[row]))))
         origin = frames[self.link][:3, 3]
         foot = self.body.kinematics.pad_positions(frames).mean(axis=0)
         length = max(float(np.linalg.norm(foot - origin)), 1e-3)
         reach = (float(com @ across) + aside - float(origin @ across)) / length
         angle = math.asin(max(-math.sin(MAX_LEG_ANGLE), min(math.sin(MAX_LEG_ANGLE), reach)))
-        # the leg's angle across the heading as it is, the sagittal hip's share included where the body has
-        # turned off the heading
         now = math.asin(max(-1.0, min(1.0, float((foot - origin) @ across) / length)))
-        kp, kd = self.swing_gains
+        kp, kd = self.swing_gains(q)
         out[self.row] = self.sign * kp * (angle - now) - kd * qd[self.rate_column]
         return out
 

@@ -334,7 +334,7 @@ def test_task_body_mismatches_are_named():
     with pytest.raises(ValueError, match="support"):
         bipeds.make("m2d-2link", "balance", support="double")
     with pytest.raises(ValueError, match="task must be one of"):
-        bipeds.make("m3d-3link", "walk")  # the jointed spatial monopeds do not hop yet
+        bipeds.make("b3d-3link", "walk")  # the point-footed spatial biped does not walk yet
     with pytest.raises(ValueError, match="variant"):
         bipeds.make("b2d-5link", "balance", variant="walk")
     with pytest.raises(ValueError, match="direction"):

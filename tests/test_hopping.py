@@ -9,6 +9,8 @@ import pytest
 import bipeds.envs
 from bipeds.baselines import HoppingReference, reference_policy
 from bipeds.envs.hopping import IN_PLACE_RADIUS
+from bipeds.urdf.model import FREE_BASE_POSITIONS
+from bipeds.urdf.rotations import wrapped
 
 MONOPEDS = ["m2d-2link", "m2d-3link", "m2d-4link"]
 
@@ -57,15 +59,39 @@ def test_the_spatial_2link_monoped_hops_in_place_for_20_s():
     assert info["is_success"] and info["hop_count"] >= 30 and info["stray"] <= IN_PLACE_RADIUS
 
 
+@pytest.mark.parametrize("body, aside", [("m3d-2link", 0.05), ("m3d-3link", 0.1)])
 @pytest.mark.parametrize("heading_deg", [0.0, 90.0])
-def test_the_spatial_2link_monoped_hops_10_m_along_its_heading(heading_deg):
-    info, infos = hop("m3d-2link", target_speed=0.5, seconds=24.0, heading_deg=heading_deg)
+def test_the_spatial_monopeds_hop_10_m_along_their_heading(body, aside, heading_deg):
+    """m3d-3link's hops turn its body about the vertical (nothing turns it back); its command resolved into the
+    body's own planes, it hops along the line with its foot placed obliquely (bipeds.baselines.sagittal_twin)."""
+    info, infos = hop(body, target_speed=0.5, seconds=24.0, heading_deg=heading_deg)
     assert "termination_reason" not in info and info["is_success"]
     assert info["distance"] >= 10.0 and abs(info["speed"] - 0.5) <= 0.1
     heading = np.radians(heading_deg)
     travel = np.asarray(info["com"][:2]) - np.asarray(infos[0]["com"][:2])
     assert travel @ [np.cos(heading), np.sin(heading)] >= 10.0
-    assert abs(travel @ [-np.sin(heading), np.cos(heading)]) <= 0.05 * 10.0  # it keeps to its line
+    assert abs(travel @ [-np.sin(heading), np.cos(heading)]) <= aside * 10.0  # it keeps to its line
+    if body == "m3d-3link":
+        assert max(abs(wrapped(i["yaw"] - infos[0]["yaw"])) for i in infos) > 1.5
+
+
+def test_the_spatial_3link_monoped_hops_in_place_for_20_s():
+    info, infos = hop("m3d-3link", target_speed=0.0, seconds=20.0)
+    assert "termination_reason" not in info and info["is_success"] and info["stray"] <= IN_PLACE_RADIUS
+    assert info["hop_count"] >= 30
+
+
+def test_the_frontal_swing_servo_drives_the_inertia_the_leg_has_now():
+    """Swung fore, the frontal hip's axis tilts towards the vertical, about which the light body turns: the hip
+    drives less inertia with the body free, and the flight servo's gains follow it (on the inertia at standing
+    the servo rang at the control rate with the leg swung forward, turning the body at +-8 rad/s by turns)."""
+    env = bipeds.envs.make("m3d-3link", "walk")
+    frontal = reference_policy(env).hopping
+    q = frontal.body.standing()
+    swung = q.copy()
+    swung[FREE_BASE_POSITIONS + frontal.body.joint_names.index("hip")] = 0.6
+    assert frontal.swing_gains(swung)[0] < 0.8 * frontal.swing_gains(q)[0]
+    env.close()
 
 
 @pytest.mark.parametrize("slope_deg", [5.0, -5.0])

@@ -4,7 +4,7 @@ knee), 9 DOF.  Masses and lengths are the planar m2d-3link's (Table 6.3)."""
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import UP, SpatialBody, SpatialLink
 from bipeds.urdf.parameters import PAD_RADIUS
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord, SagittalTwin
+from bipeds.urdf.record import SPATIAL_MONOPED_TASKS, BodyRecord, SagittalTwin
 
 THIGH, SHANK = 0.5, 0.5  # L_2, L_3, m (Table 6.3)
 
@@ -23,6 +23,6 @@ RECORD = BodyRecord(
         pads=(("foot_pad", "shank_end", (0.0, 0.0, PAD_RADIUS)),),
         damping=0.1,
     ),
-    tasks=SPATIAL_TASKS,
+    tasks=SPATIAL_MONOPED_TASKS,
     sagittal_twin=SagittalTwin("5.11", "m2d-3link"),  # Table 6.3's links
 )

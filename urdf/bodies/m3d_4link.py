@@ -5,7 +5,7 @@ the ankle height is the foot model's (4.2.3: no frame is added for it)."""
 from bipeds.urdf.bodies._spatial import TORSO_BASE, row
 from bipeds.urdf.dh import FORWARD, UP, SpatialBody, SpatialLink, foot_pads
 from bipeds.urdf.parameters import FOOT_HEEL
-from bipeds.urdf.record import SPATIAL_TASKS, BodyRecord, SagittalTwin
+from bipeds.urdf.record import SPATIAL_MONOPED_TASKS, BodyRecord, SagittalTwin
 
 THIGH, SHANK, FOOT = 0.5, 0.5, 0.3  # L_2, L_3 and the foot, m (Table 6.5)
 ROWS = (*TORSO_BASE,
@@ -27,6 +27,6 @@ RECORD = BodyRecord(
         pads=foot_pads("", "foot", FOOT),
         damping=0.1,
     ),
-    tasks=SPATIAL_TASKS,
+    tasks=SPATIAL_MONOPED_TASKS,
     sagittal_twin=SagittalTwin("5.11", "m2d-4link"),  # Table 6.5's links
 )
