@@ -39,11 +39,11 @@ independently (5.11).  Here:
   commanded velocity along the task's heading is resolved into them (its cosine share
   forward, its sine share sideways): its hops turn the light body by turns (the knee's and
   the frontal hip's axes tilt as the leg swings), and a body turned off the line hops along
-  it with its foot placed obliquely (on planes along the task's heading the twin read a
-  turned body's knee as bending in that plane, and m3d-3link fell within 3-7 s).  The
+  it with its foot placed obliquely (on planes along the task's heading the twin reads a
+  turned body's knee as bending in that plane, and m3d-3link falls within 3-7 s).  The
   telescoping leg (m3d-2link) bends nowhere, and its planes stay on the task's heading: so
-  its yaw stays within about 1 rad at 0.8 m/s, where on the body's planes it grew to
-  1-2.8 rad and 4 of 20 seeds fell.
+  its yaw stays within about 1 rad at 0.8 m/s, where on the body's planes it grows to
+  1-2.8 rad and 4 of 20 seeds fall.
   After a ``stop_time`` the twin lands and the frontal LQR balances as in a drop, from the flight it
   lands in.
 """
@@ -217,10 +217,8 @@ class SagittalTwinReference:
             turns = [self._task_heading - heading for heading in headings]
             shares = [math.cos(turn) for turn in turns]
         planar = np.array([self.projection(o, h, lands) for o, h, lands in zip(batch, headings, landing)])
-        if shares is None:
-            planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic)
-        else:
-            planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic, shares=shares)
+        hop_shares = {} if shares is None else {"shares": shares}  # only the hop's reference takes them
+        planar_actions, state = self.planar.predict(planar, state, episode_start, deterministic, **hop_shares)
         planar_actions = planar_actions.reshape(len(batch), -1)
         n = len(self._planar_limits)
         signs = np.array(list(self._sign.values()))

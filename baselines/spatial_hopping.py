@@ -9,25 +9,27 @@ thrust, forward placement, pitch); this is the other plane, on the frontal hip:
 
 * **placement**, in flight: the foot lands ``y_d T_s / 2 + K_v (y_d - u) +
   DRIFT_GAIN y`` to the left of the centre of mass, with ``y_d`` the sideways
-  speed, ``u`` the command's share across the plane (the task's heading is
-  the plane's only while the body faces it), ``T_s`` the last stance's
-  duration (the twin's), ``K_v`` the twin's speed gain and ``y`` the integral
-  of the sideways speed error (the twin's drift term); the frontal hip servoes
-  the leg's angle across the plane (measured from the foot) to it, a PD at
+  speed, ``u`` the commanded speed across the plane (not zero where the
+  plane is the body's and the body has turned off the task's heading),
+  ``T_s`` the last stance's duration (the twin's), ``K_v`` the twin's speed
+  gain and ``y`` the integral of the sideways speed error (the twin's drift
+  term); the frontal hip servoes the leg's angle across the plane (measured
+  from the foot) to it, a PD at
   the twin's ``FLIGHT_FREQUENCY``: on a jointed leg, on the inertia the hip
   drives now with the rest of the body free (1 / (M^-1)_jj; swung fore or
   aft, the hip's axis tilts towards the vertical, about which the light body
-  turns, and that inertia falls to a third: a PD on the leg's inertia rang at
-  the control rate and turned the body at +-8 rad/s by turns); on the
+  turns, and that inertia falls to a third: a PD on the leg's inertia rings at
+  the control rate and turns the body at +-8 rad/s by turns); on the
   telescoping leg, on the leg's inertia about the hip at standing (on the
-  free body's, m3d-2link fell on 1 of 8 seeds at 0.8 m/s, none before);
+  free body's, m3d-2link falls on 1 of 8 seeds at 0.8 m/s);
 * **attitude**, in stance: the frontal hip holds the body link upright across
   the heading, a PD at the twin's ``ATTITUDE_FREQUENCY`` on the inertia of
   everything the leg carries about the hip.
 
-The heading is the one the twin's plane lies along, the body's own.  Nothing
-turns the body about the vertical (the leg has no yaw joint), as on Raibert's
-machine: a body turned off the task's heading places its foot obliquely.
+The heading is the one the twin's plane lies along (a jointed leg's: the
+body's own; the telescoping leg's: the task's).  Nothing turns the body about
+the vertical (the leg has no yaw joint), as on Raibert's machine: a body
+turned off the task's heading places its foot obliquely.
 """
 
 from __future__ import annotations
