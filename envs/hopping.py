@@ -17,7 +17,7 @@ success on arrival), started standing on the foot, with these differences:
 
 A spatial monoped hops the way a spatial biped walks, along ``heading_deg``
 (:mod:`bipeds.envs.walking`); hopping in place it may stray ``IN_PLACE_RADIUS``
-in any direction.  It has no stairs task: the spatial terrain has no flights.
+in any direction; its stairs rise or fall along +x, as its slopes do.
 
 ``info`` adds the hop figures of :class:`HopTracker`.
 """

@@ -24,7 +24,8 @@ figures of :class:`~bipeds.envs.gait.GaitTracker` and ``distance``, ``speed``
 ``target_speed`` (now) and ``speed_error`` (the mean minus commanded).
 
 A spatial biped walks the same way along ``heading_deg`` (0 = +x, 90 = +y;
-it starts facing it, its feet flat on the slope), on ground as wide as it is long: ``distance`` and
+it starts facing it, its feet flat on the slope; slopes and stairs rise along
++x, so there the heading is 0), on ground as wide as it is long: ``distance`` and
 ``speed`` are along the heading, and success also asks that the centre of
 mass be no farther than ``DRIFT_TOLERANCE`` of the distance to either side of
 the line it set out on when it arrives (``info["lateral_drift"]``, positive

@@ -26,9 +26,9 @@ def test_ids_follow_the_naming_scheme():
     spatial = ["M3D2Link", "M3D3Link", "M3D4Link", "B3D3Link", "B3D3Link10DOF", "B3D5Link", "B3D7Link", "B3D8Link",
                "B3D8Link17DOF", "B3D10Link"]
     assert all(f"bipeds/{body}-{task}-v0" in IDS for body in spatial for task in ("Drop", "Balance"))
-    assert "bipeds/B3D7Link-Walk-v0" in IDS and "bipeds/B3D7Link-Incline-v0" in IDS
-    assert all(f"bipeds/{body}-{task}" in IDS for body in spatial[:3] for task in ("Walk-v0", "Incline-v1"))
-    assert len(IDS) == 3 * 6 + 3 * 5 + 1 + 10 * 2 + 2 + 3 * 2
+    assert all(f"bipeds/B3D7Link-{task}-v0" in IDS for task in ("Walk", "Incline", "Stairs"))
+    assert all(f"bipeds/{body}-{task}" in IDS for body in spatial[:3] for task in ("Walk-v0", "Incline-v1", "Stairs-v0"))
+    assert len(IDS) == 3 * 6 + 3 * 5 + 1 + 10 * 2 + 3 + 3 * 3
     for env_id in IDS:
         walking = env_id.endswith(("Walk-v0", "Stairs-v0")) or "-Incline-" in env_id
         assert gym.spec(env_id).max_episode_steps == (1440 if walking else 600)

@@ -144,6 +144,14 @@ def test_the_2link_monoped_hops_a_flight_of_stairs(direction):
     assert "termination_reason" not in info and info["is_success"]
 
 
+@pytest.mark.parametrize("body", ["m3d-2link", "m3d-3link"])
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_the_spatial_monopeds_hop_a_flight_of_stairs(body, direction):
+    info, _ = hop(body, "stairs", direction=direction, steps=5)
+    assert "termination_reason" not in info and info["is_success"]
+    assert info["distance"] >= 0.6 + 5 * 0.5  # past the last tread (the flight starts 0.6 m ahead)
+
+
 @pytest.mark.parametrize("slope_deg", [5.0, -5.0])
 def test_the_monopeds_hop_up_and_down_a_slope(slope_deg):
     info, _ = hop("m2d-2link", "incline", slope_deg=slope_deg)

@@ -47,6 +47,12 @@ def test_b3d_7link_walks_up_and_down_a_5_degree_slope(slope):
     assert not fell and info["is_success"]
 
 
+def test_b3d_7link_walks_up_a_flight_of_stairs():
+    info, moved, fell = walk("bipeds/B3D7Link-Stairs-v0", direction="up")
+    assert not fell and info["is_success"]
+    assert moved[2] == pytest.approx(5 * 0.05, abs=0.1)  # up the whole flight
+
+
 def test_a_spatial_walk_on_a_slope_starts_on_flat_feet():
     env = gym.make("bipeds/B3D7Link-Incline-v0", slope_deg=5.0, scenario="still")
     _, info = env.reset(seed=0)

@@ -44,7 +44,9 @@ VARIANTS = {
                      ("random, 1.0 m/s", {"target_speed": 1.0}),
                      ("random, stop at 6 s", {"stop_time": 6.0}),
                      ("random, heading 90 deg", {"heading_deg": 90.0})),
-            "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),)},
+            "incline": (("random, downhill -5 deg", {"slope_deg": -5.0}),),
+            "stairs": (("random, up", {"direction": "up"}),)},
+    "b3d": {"stairs": (("random, up", {"direction": "up"}),)},
 }
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
 QUICK_FRAME_EVERY = 12  # in a quick report's GIFs (10 frames/s): the rendering is a third of a film's time

@@ -28,8 +28,8 @@ SAGITTAL_BIPED_TASKS = {"drop": "Drop", "balance": "Balance", "walk": "Walk", "i
 # actions on their balance: b3d-7link 4 of 1 000 episodes, b3d-10link 17 of 100; at 1/480 s none of 1 000)
 FOOTED_PHYSICS_DT = 1.0 / 480.0
 SPATIAL_TASKS = {"drop": "Drop", "balance": "Balance"}
-SPATIAL_BIPED_TASKS = {**SPATIAL_TASKS, "walk": "Walk", "incline": "InclineWalk"}
-SPATIAL_MONOPED_TASKS = {**SPATIAL_TASKS, "walk": "Hop", "incline": "InclineHop"}
+SPATIAL_BIPED_TASKS = {**SPATIAL_TASKS, "walk": "Walk", "incline": "InclineWalk", "stairs": "StairsWalk"}
+SPATIAL_MONOPED_TASKS = {**SPATIAL_TASKS, "walk": "Hop", "incline": "InclineHop", "stairs": "StairsHop"}
 
 
 @dataclass(frozen=True)
