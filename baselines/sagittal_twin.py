@@ -33,17 +33,17 @@ independently (5.11).  Here:
   heading goes uncorrected.
 * **Hopping** (the spatial monopeds): the twin's Raibert controller (:mod:`bipeds.baselines.hopping`)
   in a vertical plane, and Raibert's placement and attitude across it on the frontal hip
-  (:mod:`bipeds.baselines.spatial_hopping`).  Nothing turns the body about the vertical (no
-  leg has a yaw joint).  A jointed leg's knee bends in the body's own sagittal plane, so its
+  (:mod:`bipeds.baselines.spatial_hopping`).  No leg has a yaw joint.  A jointed leg's knee
+  bends in the body's own sagittal plane, so its
   planes lie along the body's heading (in flight, the one it left the ground with) and the
   commanded velocity along the task's heading is resolved into them (its cosine share
   forward, its sine share sideways): its hops turn the light body by turns (the knee's and
   the frontal hip's axes tilt as the leg swings), and a body turned off the line hops along
   it with its foot placed obliquely (on planes along the task's heading the twin reads a
   turned body's knee as bending in that plane, and m3d-3link falls within 3-7 s).  The
-  telescoping leg (m3d-2link) bends nowhere, and its planes stay on the task's heading: so
-  its yaw stays within about 1 rad at 0.8 m/s, where on the body's planes it grows to
-  1-2.8 rad and 4 of 20 seeds fall.
+  telescoping leg (m3d-2link) bends nowhere: its planes stay on the task's heading, and
+  the sideways force of its stance turns the body back to it (the frontal plane's yaw
+  term).
   After a ``stop_time`` the twin lands and the frontal LQR balances as in a drop, from the flight it
   lands in.
 """
@@ -234,7 +234,7 @@ class SagittalTwinReference:
             if hop is not None and hop.phase != "landing":
                 q, qd = obs[: self._n_q], obs[self._n_q: self._n_q + self._n_qd]
                 torques += self.hopping.torques(q, qd, headings[k], hop.phase, self.planar.stance_time(hop), k,
-                                                math.sin(turns[k]) * hop.goal_speed)
+                                                math.sin(turns[k]) * hop.goal_speed, self._task_heading)
             elif self.frontal is not None:  # mirror-odd torques: the twin's virtual leg does not feel them
                 torques += self.frontal.torques(obs, k)
             if self.stepping is not None:

@@ -24,12 +24,29 @@ thrust, forward placement, pitch); this is the other plane, on the frontal hip:
   free body's, m3d-2link falls on 1 of 8 seeds at 0.8 m/s);
 * **attitude**, in stance: the frontal hip holds the body link upright across
   the heading, a PD at the twin's ``ATTITUDE_FREQUENCY`` on the inertia of
-  everything the leg carries about the hip.
+  everything the leg carries about the hip;
+* **yaw**, in stance, on the telescoping leg: the leg has no yaw joint and
+  the point of a foot carries no torsion, but the ground's sideways force on
+  a foot ``r`` ahead of the centre of mass turns the body about the vertical
+  by ``M_z = r F_y``.  The moment a PD asks for (``YAW_FREQUENCY``,
+  ``YAW_DAMPING`` on the whole body's yaw inertia about its centre of mass at
+  standing) returns the body link to the task's heading: the frontal hip adds
+  the sideways force ``M_z r / (r^2 + YAW_LEVER^2)`` (a foot under the centre
+  of mass has no lever) at the hip's height above the foot.  The foot passes
+  from ahead of the centre of mass to behind it in every stance, so the
+  force's sideways impulse nearly cancels while its moment adds up.  Without
+  it the hops turn the light body (0.014 kg m^2 about the vertical): each
+  stance leaves a little yaw momentum (m3d-2link at 1.0 m/s: 0.0005-0.0017
+  N m s at liftoff), which the flight carries as 0.1-0.25 rad/s, and the
+  twin's planes then lie off the leg's (m3d-2link fell on 5 of 6 seeds within
+  9.5-10.6 s at 1.0 m/s, turned 0.7-0.9 rad).  A jointed leg's body also
+  turns by the leg's own shape as the knee bends in stance (the point foot
+  spins under it); the moment does not hold that (m3d-3link at 0.5 m/s still
+  turned 2.1 rad in 12 s with it, its hops no surer over 8 seeds), and those
+  legs go without it.
 
 The heading is the one the twin's plane lies along (a jointed leg's: the
-body's own; the telescoping leg's: the task's).  Nothing turns the body about
-the vertical (the leg has no yaw joint), as on Raibert's machine: a body
-turned off the task's heading places its foot obliquely.
+body's own; the telescoping leg's: the task's).
 """
 
 from __future__ import annotations
@@ -44,6 +61,11 @@ from bipeds.baselines.servo import capped_gains
 from bipeds.baselines.spatial_walking import frontal_angle, frontal_hip_sign, inertia_about
 from bipeds.urdf.model import FREE_BASE_VELOCITIES
 from bipeds.urdf.pinned import PinnedBody
+from bipeds.urdf.rotations import quaternion_matrix, wrapped, yaw_of
+
+YAW_FREQUENCY = 7.0  # rad/s, the stance yaw PD on the whole body's yaw inertia
+YAW_DAMPING = 1.0
+YAW_LEVER = 0.05  # m, the foot's distance ahead of or behind the centre of mass below which a force turns little
 
 
 class FrontalHopping:
@@ -75,6 +97,10 @@ class FrontalHopping:
         self._leg_inertia = inertia_about(model, frames, lambda link: link.name in leg, point, axis)
         w, z = ATTITUDE_FREQUENCY, ATTITUDE_DAMPING
         self.attitude_gains = capped_gains(carried * w * w, 2 * z * w * carried, carried, dt)
+        yaw_inertia = inertia_about(model, frames, lambda link: True, self.body.kinematics.center_of_mass(frames),
+                                    np.array([0.0, 0.0, 1.0]))
+        w, z = YAW_FREQUENCY, YAW_DAMPING
+        self.yaw_gains = capped_gains(yaw_inertia * w * w, 2 * z * w * yaw_inertia, yaw_inertia, dt)
         self.speed_gain = speed_gain
         self._drift: np.ndarray | None = None  # per environment, the sideways distance hopped (m)
 
@@ -96,10 +122,11 @@ class FrontalHopping:
             self._drift[np.asarray(episode_start, dtype=bool).reshape(-1)] = 0.0
 
     def torques(self, q: np.ndarray, qd: np.ndarray, heading: float, phase: str, stance_duration: float,
-                row: int, command: float = 0.0) -> np.ndarray:
+                row: int, command: float, task_heading: float) -> np.ndarray:
         """The frontal hip's torque (``torque_joint_names`` order, zero elsewhere) for environment ``row``:
         ``heading`` the plane's, ``phase`` the twin's hop phase (:class:`~bipeds.baselines.hopping.HopState`),
-        ``stance_duration`` the last stance's (s), ``command`` the commanded speed to the plane's left (m/s)."""
+        ``stance_duration`` the last stance's (s), ``command`` the commanded speed to the plane's left (m/s),
+        ``task_heading`` the heading the body link is turned to (rad)."""
         out = np.zeros(len(self.torque_joint_names))
         across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
         roll, roll_rate = frontal_angle(q, qd, self.params.rest_rotation, heading)
@@ -110,6 +137,8 @@ class FrontalHopping:
         if phase != "flight":
             kp, kd = self.attitude_gains
             out[self.row] = self.sign * (kp * roll + kd * roll_rate)
+            if not self.jointed:  # a sideways force on the body: the hip turns the leg the other way
+                out[self.row] -= self.sign * self._yaw_force(q, qd, heading, task_heading)
             return out
         frames = self.body.frames(q)
         com = self.body.kinematics.center_of_mass(frames)
@@ -124,6 +153,19 @@ class FrontalHopping:
         kp, kd = self.swing_gains(q)
         out[self.row] = self.sign * kp * (angle - now) - kd * qd[self.rate_column]
         return out
+
+    def _yaw_force(self, q, qd, heading: float, task_heading: float) -> float:
+        """The sideways force (N, to the left of ``heading``) on the body times the hip's height above the foot
+        (N m) that turns the body link back to ``task_heading`` (module docstring)."""
+        yaw = yaw_of(quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T)
+        kp, kd = self.yaw_gains
+        moment = -(kp * wrapped(yaw - task_heading) + kd * float(qd[5]))
+        frames = self.body.frames(q)
+        com = self.body.kinematics.center_of_mass(frames)
+        foot = self.body.kinematics.pad_positions(frames).mean(axis=0)
+        ahead = float((foot - com) @ np.array([math.cos(heading), math.sin(heading), 0.0]))
+        height = float(frames[self.link][2, 3] - foot[2])
+        return moment * ahead / (ahead * ahead + YAW_LEVER * YAW_LEVER) * height
 
 
 __all__ = ["FrontalHopping"]
