@@ -38,11 +38,11 @@ thrust, forward placement, pitch); this is the other plane, on the frontal hip:
   it the hops turn the light body (0.014 kg m^2 about the vertical): each
   stance leaves a little yaw momentum (m3d-2link at 1.0 m/s: 0.0005-0.0017
   N m s at liftoff), which the flight carries as 0.1-0.25 rad/s, and the
-  twin's planes then lie off the leg's (m3d-2link fell on 5 of 6 seeds within
+  twin's planes then lie off the leg's (m3d-2link falls on 5 of 6 seeds within
   9.5-10.6 s at 1.0 m/s, turned 0.7-0.9 rad).  A jointed leg's body also
   turns by the leg's own shape as the knee bends in stance (the point foot
   spins under it); the moment does not hold that (m3d-3link at 0.5 m/s still
-  turned 2.1 rad in 12 s with it, its hops no surer over 8 seeds), and those
+  turns 2.1 rad in 12 s with it, its hops no surer over 8 seeds), and those
   legs go without it.
 
 The heading is the one the twin's plane lies along (a jointed leg's: the

@@ -78,7 +78,7 @@ def test_the_spatial_monopeds_hop_10_m_along_their_heading(body, aside, heading_
 @pytest.mark.parametrize("heading_deg", [0.0, 90.0])
 def test_the_spatial_2link_monoped_holds_its_heading_at_1_m_per_s(heading_deg):
     """The stance's sideways force turns the body back to the task's heading (bipeds.baselines.spatial_hopping's
-    yaw term); without it the body turned 0.7-0.9 rad and fell within 9.5-10.6 s on 5 of 6 seeds."""
+    yaw term); without it the body turns 0.7-0.9 rad and falls within 9.5-10.6 s on 5 of 6 seeds."""
     info, infos = hop("m3d-2link", target_speed=1.0, heading_deg=heading_deg)
     assert "termination_reason" not in info and info["is_success"] and info["time"] == pytest.approx(12.0)
     assert info["distance"] >= 10.0
