@@ -118,3 +118,14 @@ def test_a_deprecated_id_evaluates_its_current_ids_shipped_agent():
         old = evaluate("bipeds/M2D3Link-Incline-v0", policy_factory("ppo"), [1000], progress=False)
     new = evaluate("bipeds/M2D3Link-SlopeDrop-v0", policy_factory("ppo"), [1000], progress=False)
     assert old["episodes"] == new["episodes"]
+
+
+def test_a_walk_along_a_heading_measures_its_distance_and_cost_of_transport_along_it():
+    """The harness measured a walk's distance as the centre of mass's x travel, so a spatial hop along
+    heading 90 deg (along +y) reported 0.00 m and no cost of transport, though it covered its distance."""
+    result = evaluate("bipeds/M3D2Link-Walk-v0", reference_policy, [0], {"heading_deg": 90.0, "distance": 2.0},
+                      progress=False)
+    episode = result["episodes"][0]
+    assert episode["is_success"]
+    assert 2.0 <= episode["distance"] <= 8.0
+    assert episode["mean_speed"] > 0.3 and episode["cost_of_transport"] is not None

@@ -58,7 +58,7 @@ class EpisodeMetrics:
     duration: float
     time_to_balance: float | None  # s: the final uninterrupted balanced stretch began then
     final_posture_error: float  # rad: body link's distance from upright at the end
-    distance: float  # m the centre of mass moved along x
+    distance: float  # m the centre of mass moved along x, or along a walk-type task's heading (info["distance"])
     mean_speed: float  # m/s
     speed_error: float | None  # m/s from the task's commanded speed (walk-type tasks only)
     walking_speed: float | None  # m/s: the mean speed the walk-type task judged (info["speed"])
@@ -123,7 +123,7 @@ def run_episode(env: gym.Env, policy, seed: int, record: bool = False, frame_eve
             if frame_every and (length - 1) % frame_every == 0:
                 trajectory.frames.append(env.render())
     duration = length * base.dt
-    distance = float(info["com"][0]) - x0
+    distance = float(last_walk["distance"]) if last_walk else float(info["com"][0]) - x0
     weight = base.body.total_mass * GRAVITY
     metrics = EpisodeMetrics(
         seed=int(seed), is_success=bool(info["is_success"]) and not terminated, fell=bool(terminated),
