@@ -21,7 +21,12 @@ the foot (the pad, or the ankle of a foot with heel and toe pads):
   lands ``v T_s / 2 + K_v (v - v_d)`` ahead of the centre of mass (the
   neutral point of a stance of duration ``T_s``, the last one measured,
   plus a speed-error term, plus ``DRIFT_GAIN`` times the speed error's
-  integral), and the leg is brought to its touchdown length;
+  integral), and the leg is brought to its touchdown length.  On stairs a
+  telescoping leg's touchdown, predicted from the centre of mass's
+  ballistic flight to the tread under it, is moved to the nearer side of a
+  stair edge it would land within ``EDGE_CLEARANCE`` (beyond the pad) of
+  (m2d-2link up the default flight: 16 -> 20 of 20 seeds; the jointed
+  legs, whose touchdowns scatter more, lose by it: m2d-4link up 12 -> 6);
 * **body attitude**: in stance the hip torque is a PD on the body pitch
   (upright, on a slope too) and on the whole body's spin about its centre
   of mass, so that it leaves the ground without one; a foot is kept
@@ -46,6 +51,7 @@ import numpy as np
 
 from bipeds.baselines.lqr import balance_gains
 from bipeds.baselines.monoped import MonopedReference
+from bipeds.envs.terrain import Stairs
 from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.parameters import EXTENSION_RANGE, GRAVITY, BodyParameters
 
@@ -76,6 +82,7 @@ CROUCH_TOLERANCE = 0.02  # m and m/s: the crouch before the first hop ends this 
 KNEE_BEND = -1.0  # a straight knee crouches to negative angles, like the thesis' drop poses (Tables 6.4, 6.6)
 CROUCH_LEVER = 0.025  # of L: the crouch's least leg shortening per radian of knee (a 0.1 rad bend's)
 MIN_FLIGHT = 0.03  # s: a contact gap shorter than this is a bounce, not a flight
+EDGE_CLEARANCE = 0.06  # m beyond the pad: a telescoping leg's touchdown kept this far from a stair's edge
 
 
 @dataclass
@@ -102,14 +109,16 @@ class HoppingReference:
 
     ``command`` is the task's commanded speed (a function of time), ``ground_slope`` the terrain's
     slope (rad; a flight of stairs' mean slope) that a foot lands parallel to, ``stop_time`` when to
-    land and balance (None: never).
+    land and balance (None: never), ``stairs`` the flight a telescoping leg's touchdowns keep clear of the
+    edges of (the terrain's surface information, as in the walking reference).
     """
 
     def __init__(self, params: BodyParameters, observation_names, torque_joint_names, torque_limits, dt: float,
-                 command, ground_slope: float = 0.0, stop_time: float | None = None):
+                 command, ground_slope: float = 0.0, stop_time: float | None = None, stairs: Stairs | None = None):
         self.params, self.dt = params, dt
         self.command = command
         self.slope = ground_slope
+        self.stairs = stairs
         self.stop_time = stop_time
         self.joint_names = tuple(n[2:] for n in observation_names if n.startswith("q_"))
         self.n = len(self.joint_names)
@@ -156,7 +165,7 @@ class HoppingReference:
         terrain = base.terrain
         slope = terrain.stairs.mean_slope if terrain.stairs is not None else terrain.slope
         return cls(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt,
-                   base.task.command, slope, base.task.stop_time)
+                   base.task.command, slope, base.task.stop_time, terrain.stairs)
 
     def reset(self) -> None:
         """Every environment's hop starts again from standing."""
@@ -374,5 +383,29 @@ class HoppingReference:
         speed = float(cg_velocity[0])
         ahead = (speed * self.stance_time(hop) / 2.0 + self.speed_gain * (speed - hop.share * hop.goal_speed)
                  + DRIFT_GAIN * max(-MAX_DRIFT, min(MAX_DRIFT, hop.drift)))
+        if self.stairs is not None and self.extension is not None:
+            foot = self._touchdown_x(cg, cg_velocity, ahead)
+            ahead += self._clear_of_edges(foot) - foot
         reach = (ahead + float(cg[0]) - float(q[0])) / self.touchdown_length
         return math.asin(max(-math.sin(MAX_LEG_ANGLE), min(math.sin(MAX_LEG_ANGLE), reach)))
+
+    def _touchdown_x(self, cg, cg_velocity, ahead: float) -> float:
+        """Where a foot placed ``ahead`` of the centre of mass lands (m along x): the centre of mass's
+        ballistic flight down to the touchdown length above the tread under the foot (the tread found in
+        two passes)."""
+        x, z, vx, vz = float(cg[0]), float(cg[1]), float(cg_velocity[0]), float(cg_velocity[1])
+        foot = x + ahead
+        for _ in range(2):
+            drop = z - self.stairs.height(foot) - self.touchdown_length
+            fall = (vz + math.sqrt(max(vz * vz + 2.0 * GRAVITY * drop, 0.0))) / GRAVITY
+            foot = x + vx * fall + ahead
+        return foot
+
+    def _clear_of_edges(self, foot: float) -> float:
+        """``foot`` (m along x) moved to the nearer side of a stair edge whose ``EDGE_CLEARANCE`` (beyond the
+        pad) it lies within."""
+        keep = self.params.pads[0].radius + EDGE_CLEARANCE
+        for edge in self.stairs.edges:
+            if abs(foot - edge) < keep:
+                return edge - keep if foot < edge else edge + keep
+        return foot

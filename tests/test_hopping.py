@@ -154,6 +154,13 @@ def test_the_2link_monoped_hops_a_flight_of_stairs(direction):
     assert "termination_reason" not in info and info["is_success"]
 
 
+@pytest.mark.parametrize("seed", [5, 14])
+def test_the_2link_monoped_lands_clear_of_the_stair_edges_going_up(seed):
+    """On these seeds the telescoping leg landed on a nosing going up and fell (4 of 20 seeds in the report)."""
+    info, _ = hop("m2d-2link", "stairs", seed=seed, direction="up")
+    assert "termination_reason" not in info and info["is_success"]
+
+
 @pytest.mark.parametrize("body", ["m3d-2link", "m3d-3link"])
 @pytest.mark.parametrize("direction", ["up", "down"])
 def test_the_spatial_monopeds_hop_a_flight_of_stairs(body, direction):
