@@ -140,3 +140,19 @@ def test_report_cells_asking_for_the_same_episodes_run_once(monkeypatch):
     separate = [evaluate(eid, reference_policy, seeds, kwargs, progress=False) for eid, seeds, kwargs in cells]
     assert all(_same(a, b) for a, b in zip(results, separate))
     assert results[1]["env_kwargs"] == {"mu": 1.0} and results[1]["episodes"] is not results[0]["episodes"]
+
+
+def test_the_landing_speed_sweeps_hold_the_other_horizontal_speed_at_zero():
+    """The forward-speed sweep left a spatial drop's sideways speed at its random default (+-1 m/s), so its
+    spatial rows did not measure what the column says (m3d-2link 15 % at vx 0.5 m/s; 50 % with vy 0)."""
+    from bipeds.envs.env import env_settings
+    from bipeds.train import report
+
+    cells = [(key, body, value, cell) for _, body, key, value, cell in report._sweep_cells(0)]
+    forward = [c for c in cells if c[0] == "vx_range"]
+    sideways = [c for c in cells if c[0] == "vy_range"]
+    assert {body for _, body, _, _ in sideways} == {body for body in report.BODY_TASKS if report.is_spatial(body)}
+    for key, body, value, (eid, _, kwargs) in forward + sideways:
+        env_settings(eid, kwargs)  # every cell's keywords are its env's
+        speeds = (kwargs["vx_range"], kwargs.get("vy_range", (0.0, 0.0)))
+        assert speeds == (((value, value), (0.0, 0.0)) if key == "vx_range" else ((0.0, 0.0), (value, value)))

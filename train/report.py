@@ -53,12 +53,14 @@ QUICK_FRAME_EVERY = 12  # in a quick report's GIFs (10 frames/s): the rendering 
 RANDOM_EPISODES = 100  # uniform-random episodes per id (`bipeds eval --policy random` runs more)
 SWEEP_SEEDS = 20  # episodes per cell of every rate the report prints: one episode moves a cell by 5 %
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
+LANDING = {"vz_range": (0.0, 0.0), "drop_height": (0.3, 0.3), "reset_noise_scale": 0.02}  # the speed sweeps' drop
 SWEEPS = {
     "friction mu (random drop)": ("drop", "mu", (0.1, 0.2, 0.5, 1.0), {}),
     "slope_deg (random drop onto the slope)": ("slope_drop", "slope_deg", (-15.0, -10.0, -5.0, 5.0, 10.0, 15.0), {}),
-    "horizontal landing speed vx m/s (0.3 m drop)": ("drop", "vx_range", (0.0, 0.5, 1.0, 1.5, 2.0),
-                                                     {"vz_range": (0.0, 0.0), "drop_height": (0.3, 0.3),
-                                                      "reset_noise_scale": 0.02}),
+    "horizontal landing speed vx m/s (0.3 m drop; a spatial body's sideways speed 0)": (
+        "drop", "vx_range", (0.0, 0.5, 1.0, 1.5, 2.0), LANDING),
+    "sideways landing speed vy m/s (0.3 m drop, vx 0; the spatial bodies)": (
+        "drop", "vy_range", (0.0, 0.5, 1.0, 1.5, 2.0), {**LANDING, "vx_range": (0.0, 0.0)}),
     "friction mu (random drop on the thesis' pads, contact_model=\"thesis\")": ("drop", "mu", (0.1, 0.2, 0.5, 1.0),
                                                                               {"contact_model": "thesis"}),
 }
@@ -235,8 +237,12 @@ def _sweep_cells(seed: int) -> list[tuple[str, str, str, object, tuple]]:
                 continue  # a biped's incline is a walk: it has its own slope sweep
             if not callable(extra) and extra.get("contact_model") == "thesis" and is_spatial(body):
                 continue  # the spatial bodies' thesis pads are in the ground table; the sweep keeps to the planar
+            if key == "vy_range" and not is_spatial(body):
+                continue  # a planar body has no sideways speed
+            # a spatial drop's sideways speed is random by default: held at 0 where the forward speed is swept
+            still = {"vy_range": (0.0, 0.0)} if key == "vx_range" and is_spatial(body) else {}
             for value in values:
-                kwargs = {**(extra(value) if callable(extra) else extra),
+                kwargs = {**still, **(extra(value) if callable(extra) else extra),
                           key: (value, value) if key.endswith("_range") else value}
                 out.append((title, body, key, value, (env_id(body, task), seeds, kwargs)))
     return out
