@@ -65,7 +65,7 @@ from bipeds.urdf.bodies import body_parameters, record
 from bipeds.urdf.kinematics import PlanarKinematics
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.pinned import PinnedBody
-from bipeds.urdf.rotations import quaternion_matrix, unturn, yaw_of
+from bipeds.urdf.rotations import body_rotation, quaternion_matrix, unturn, yaw_of
 from bipeds.urdf.planar import PITCH_AXIS, planar_model
 
 
@@ -151,7 +151,7 @@ class SagittalTwinReference:
 
     def heading(self, obs: np.ndarray) -> float:
         """The yaw (rad) of the spatial body's body link."""
-        return yaw_of(quaternion_matrix(obs[3:7]) @ self._rest.T)
+        return yaw_of(body_rotation(obs, self._rest))
 
     def projection(self, obs: np.ndarray, heading: float | None = None, landing: bool = False) -> np.ndarray:
         """The planar twin's observation of the spatial body's sagittal plane: the vertical plane along

@@ -40,7 +40,7 @@ from bipeds.baselines.spatial_landing import FlightServo
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.pinned import PinnedBody, PlaneModel, pinned_model
-from bipeds.urdf.rotations import quaternion_matrix, quaternion_of, unturn, yaw_of
+from bipeds.urdf.rotations import body_rotation, quaternion_matrix, quaternion_of, unturn, yaw_of
 
 BANDWIDTH = 5.0  # rad/s: errors weighed as the energy of motion at this frequency
 EFFORT_BANDWIDTH = 20.0  # rad/s: a torque weighed as the energy of the motion it drives at this frequency
@@ -216,7 +216,7 @@ class SpatialReference:
             across = pads[left].sum(axis=0) / len(left) - pads[right].sum(axis=0) / len(right)
             heading = math.atan2(-across[0], across[1])
         else:
-            heading = yaw_of(quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T)
+            heading = yaw_of(body_rotation(q, self.params.rest_rotation))
         turn = unturn(heading)
         local = q.copy()
         local[:3] = turn @ (q[:3] - (*centre, 0.0))

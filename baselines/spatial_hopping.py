@@ -61,7 +61,7 @@ from bipeds.baselines.servo import capped_gains
 from bipeds.baselines.spatial_walking import frontal_angle, frontal_hip_sign, inertia_about
 from bipeds.urdf.model import FREE_BASE_VELOCITIES
 from bipeds.urdf.pinned import PinnedBody
-from bipeds.urdf.rotations import quaternion_matrix, wrapped, yaw_of
+from bipeds.urdf.rotations import body_rotation, wrapped, yaw_of
 
 YAW_FREQUENCY = 7.0  # rad/s, the stance yaw PD on the whole body's yaw inertia
 YAW_DAMPING = 1.0
@@ -157,7 +157,7 @@ class FrontalHopping:
     def _yaw_force(self, q, qd, heading: float, task_heading: float) -> float:
         """The sideways force (N, to the left of ``heading``) on the body times the hip's height above the foot
         (N m) that turns the body link back to ``task_heading`` (module docstring)."""
-        yaw = yaw_of(quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T)
+        yaw = yaw_of(body_rotation(q, self.params.rest_rotation))
         kp, kd = self.yaw_gains
         moment = -(kp * wrapped(yaw - task_heading) + kd * float(qd[5]))
         frames = self.body.frames(q)

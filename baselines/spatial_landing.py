@@ -32,7 +32,7 @@ from bipeds.baselines.landing import time_to_ground, touchdown_angle
 from bipeds.baselines.servo import DAMPING_CAP, MAX_FLIGHT_FREQUENCY, SETTLE, STIFFNESS_CAP, settling_accelerations
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.pinned import PinnedBody
-from bipeds.urdf.rotations import quaternion_matrix
+from bipeds.urdf.rotations import body_rotation
 
 FLIGHT_FREQUENCY = 15.0  # rad/s, the flight servos' natural frequency (the planar monopeds')
 FLIGHT_DAMPING = 0.8
@@ -93,7 +93,7 @@ class FlightServo:
         centre = com[:2] + self.l_cg * math.sin(theta) * direction  # where the feet's centre should land
         hips = {name: frames[self._child[name]][:2, 3] for name in self._hips}
         middle = np.mean(list(hips.values()), axis=0)
-        up = (quaternion_matrix(q[3:7]) @ self.body.params.rest_rotation.T)[:, 2]
+        up = body_rotation(q, self.body.params.rest_rotation)[:, 2]
         body_pitch, body_roll = math.atan2(up[0], up[2]), math.atan2(-up[1], up[2])
         goals = self._stance.copy()
         for k, name in enumerate(self.torque_joint_names):

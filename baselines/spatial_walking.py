@@ -47,7 +47,7 @@ from bipeds.baselines.servo import capped_gains
 from bipeds.urdf.model import FREE_BASE_POSITIONS, FREE_BASE_VELOCITIES
 from bipeds.urdf.parameters import GRAVITY
 from bipeds.urdf.pinned import PinnedBody
-from bipeds.urdf.rotations import quaternion_matrix, yaw_of
+from bipeds.urdf.rotations import body_rotation, yaw_of
 
 ROLL_FREQUENCY = 8.0  # rad/s, the hip-roll servo (the walking state machine's body bandwidth)
 SWING_FREQUENCY = 15.0  # rad/s, the swing leg's lateral servo (the state machine's swing bandwidth)
@@ -129,7 +129,7 @@ class FrontalStepping:
         ``stance`` the leg that carries the body, ``swinging`` whether the other is in its swing (lifted),
         ``starting`` in the first double support the fraction of it gone (the weight shifts onto ``stance``)."""
         out = np.zeros(len(self.torque_joint_names))
-        body = quaternion_matrix(q[3:7]) @ self.params.rest_rotation.T
+        body = body_rotation(q, self.params.rest_rotation)
         heading = yaw_of(body)
         across = np.array([-math.sin(heading), math.cos(heading), 0.0])  # the heading's left
         if starting is not None and not swinging:
@@ -195,7 +195,7 @@ def frontal_hip_sign(name: str, axis: np.ndarray) -> float:
 
 def frontal_angle(q: np.ndarray, qd: np.ndarray, rest_rotation: np.ndarray, heading: float) -> tuple[float, float]:
     """The body link's roll (rad, leaning to the right of ``heading``) and its rate (rad/s)."""
-    body = quaternion_matrix(q[3:7]) @ rest_rotation.T
+    body = body_rotation(q, rest_rotation)
     across = np.array([-math.sin(heading), math.cos(heading), 0.0])
     up = body[:, 2]
     return (math.atan2(-float(up @ across), float(up[2])),

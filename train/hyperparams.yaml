@@ -46,6 +46,8 @@ bipeds/B2D3Link-Drop-v0: {total_timesteps: 400000}
 bipeds/BF2D3Link-Balance-v0: {total_timesteps: 600000, log_std_init: -2.8}
 # the walkers learn their gait between 300k and 1M steps
 bipeds/B2D5Link-Walk-v0: {total_timesteps: 1200000}
+# B2D3Link-Walk has no agent: plain PPO (1.2M steps planned) held a return of 120-147 of 1 440 from 100k to 840k
+# steps, 0 % success; kickstarted (init: reference) with log_std_init -2.8, 42-107 and 0 % to 880k
 bipeds/B2D7Link-Walk-v0: {total_timesteps: 1200000}
 # plain PPO on B2D5Link's incline stayed at 0 % success to 860k steps (return 100-380 of 1 440): it is
 # fine-tuned from the shipped B2D5Link-Walk agent instead (--resume train/agents/B2D5Link-Walk-v0/model.zip),

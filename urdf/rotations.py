@@ -36,6 +36,13 @@ def quaternion_matrix(quaternion) -> np.ndarray:
                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
+def body_rotation(q: np.ndarray, rest_rotation: np.ndarray) -> np.ndarray:
+    """The body link's orientation from a free-base joint vector ``q`` (its quaternion at ``q[3:7]``): the
+    base's rotation with the link's rest rotation taken off, so that a body standing as built reads the
+    identity."""
+    return quaternion_matrix(q[3:7]) @ rest_rotation.T
+
+
 def quaternion_of(R: np.ndarray) -> np.ndarray:
     """The unit quaternion (x, y, z, w) of a rotation matrix (Shepperd's method)."""
     R = np.asarray(R).tolist()
