@@ -25,8 +25,11 @@ the foot (the pad, or the ankle of a foot with heel and toe pads):
   telescoping leg's touchdown, predicted from the centre of mass's
   ballistic flight to the tread under it, is moved to the nearer side of a
   stair edge it would land within ``EDGE_CLEARANCE`` (beyond the pad) of
-  (m2d-2link up the default flight: 16 -> 20 of 20 seeds; the jointed
-  legs, whose touchdowns scatter more, lose by it: m2d-4link up 12 -> 6);
+  (m2d-2link up the default flight: seeds 0-19 16 -> 20, held-out seeds
+  100-119 17 -> 19).  The jointed legs keep their placement: on m2d-3link it
+  measures as noise (held out, up 18 -> 17, down 15 -> 18), and m2d-4link's
+  0.34 m foot leaves a 0.1 m window per 0.5 m tread (up 12 -> 6 of 20 with
+  the ankle kept clear, none with the whole foot);
 * **body attitude**: in stance the hip torque is a PD on the body pitch
   (upright, on a slope too) and on the whole body's spin about its centre
   of mass, so that it leaves the ground without one; a foot is kept
