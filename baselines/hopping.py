@@ -166,9 +166,8 @@ class HoppingReference:
     def for_env(cls, env) -> "HoppingReference":
         base = env.unwrapped
         terrain = base.terrain
-        slope = terrain.stairs.mean_slope if terrain.stairs is not None else terrain.slope
         return cls(base.params, base.observation_names, base.torque_joint_names, base.body.torque_limits, base.dt,
-                   base.task.command, slope, base.task.stop_time, terrain.stairs)
+                   base.task.command, terrain.mean_slope, base.task.stop_time, terrain.stairs)
 
     def reset(self) -> None:
         """Every environment's hop starts again from standing."""

@@ -96,10 +96,9 @@ class SagittalTwinReference:
         self._planar_limits = np.array([j.torque_limit for j in driven])
         hopping = base.task.reference == "hopping"
         if hopping:
-            stairs = base.terrain.stairs
             self.planar = HoppingReference(planar, names, torque_names, self._planar_limits, base.dt,
-                                           base.task.command, base.terrain.slope if stairs is None else
-                                           stairs.mean_slope, base.task.stop_time, stairs)
+                                           base.task.command, base.terrain.mean_slope, base.task.stop_time,
+                                           base.terrain.stairs)
         elif base.task.walks:
             self.planar = WalkingReference(planar, names, torque_names, self._planar_limits, base.dt,
                                            base.task.command, base.terrain.stairs, start_time=START_SHIFT_TIME)

@@ -155,6 +155,11 @@ class Terrain:
     def slope_deg(self) -> float:
         return math.degrees(self.slope)
 
+    @property
+    def mean_slope(self) -> float:
+        """The ground's mean slope (rad, positive up along +x): the incline's, or a flight's rise over run."""
+        return self.stairs.mean_slope if self.stairs is not None else self.slope
+
     def height(self, x: float) -> float:
         """Ground height (m) under horizontal position ``x``."""
         if self.stairs is not None:

@@ -144,7 +144,7 @@ def test_report_cells_asking_for_the_same_episodes_run_once(monkeypatch):
 
 def test_the_landing_speed_sweeps_hold_the_other_horizontal_speed_at_zero():
     """The forward-speed sweep left a spatial drop's sideways speed at its random default (+-1 m/s), so its
-    spatial rows did not measure what the column says (m3d-2link 15 % at vx 0.5 m/s; 50 % with vy 0)."""
+    spatial rows did not measure what the column says (m3d-2link 15 % at vx 0.5 m/s; 55 % with vy 0)."""
     from bipeds.envs.env import env_settings
     from bipeds.train import report
 
