@@ -255,7 +255,7 @@ def _ship(args) -> str:
     return str(ship(run_dir, yaml.safe_load(config.read_text())["env_id"]))
 
 
-QUICK_EPISODES = 3  # episodes of each id's random scenario in `bipeds report --quick`
+QUICK_EPISODES = 2  # episodes of each id's random scenario in `bipeds report --quick`
 
 
 def _report(args) -> str:

@@ -67,7 +67,9 @@ def test_the_reports_media_in_two_workers_match_one(tmp_path, monkeypatch):
         text = report.write_reference_report(out, episodes=1, workers=workers, quick=True).read_text()
         pages.append(text.split("## One episode per id")[1].split("_Python")[0])
         assert (out / "M2D2Link-Drop-v0.gif").exists() and (out / "B2D5Link-Balance-v0-strip.png").exists()
+        assert not list(out.glob("*-response.png"))  # a quick report's film is its strip and GIF, no plots
     assert pages[0] == pages[1] and "M2D2Link-Drop-v0` — thesis scenario (balanced" in pages[0]
+    assert " response](" not in pages[0]
     for name in ("M2D2Link-Drop-v0-strip.png", "B2D5Link-Balance-v0.gif"):
         assert (tmp_path / "workers-1" / name).read_bytes() == (tmp_path / "workers-2" / name).read_bytes()
 

@@ -143,11 +143,12 @@ def gif(frames, path: Path, fps: float) -> Path:
 
 
 def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str, title: str,
-                  env_kwargs: dict | None = None, frame_every: int = 6):
-    """Run one recorded episode and write ``<prefix>-response.png``,
-    ``<prefix>-strip.png`` and ``<prefix>.gif`` into ``out``.
+                  env_kwargs: dict | None = None, frame_every: int = 6, figures: bool = True):
+    """Run one recorded episode and write ``<prefix>-response.png`` (and a spatial body's
+    ``<prefix>-trace.png``, a hop's ``<prefix>-hop.png``), ``<prefix>-strip.png`` and ``<prefix>.gif``
+    into ``out``; without ``figures`` only the strip and the GIF (a quick report's film).
 
-    Returns the episode's metrics and the three paths.
+    Returns the episode's metrics and the three paths (the response plot's ``None`` without ``figures``).
     """
     import gymnasium as gym
 
@@ -159,18 +160,7 @@ def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str
     try:
         base = env.unwrapped
         metrics, trajectory = run_episode(env, policy_factory(env), seed, record=True, frame_every=frame_every)
-        if base.body.floating:
-            columns = [base.observation_names.index(f"q_{j}") for j in base.torque_joint_names]
-            trajectory.joint_angles = [q[columns] for q in trajectory.q]
-            response = spatial_response_plot(trajectory, base.torque_joint_names, base.body.pad_names, title,
-                                             out / f"{prefix}-response.png")
-            ground_trace(trajectory, base.body.pad_names, title, out / f"{prefix}-trace.png")
-        else:
-            response = response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names,
-                                     title, out / f"{prefix}-response.png")
-            if base.task.reference == "hopping":
-                hop_plot(trajectory, base.terrain.height, base.params.total_mass * GRAVITY, title,
-                         out / f"{prefix}-hop.png")
+        response = _figures(base, trajectory, title, out, prefix) if figures else None
         paths = (
             response,
             image_strip(trajectory.frames, trajectory.time[::frame_every], out / f"{prefix}-strip.png"),
@@ -179,4 +169,19 @@ def episode_media(env_id: str, policy_factory, seed: int, out: Path, prefix: str
     finally:
         env.close()
     return metrics, paths
+
+
+def _figures(base, trajectory, title: str, out: Path, prefix: str) -> Path:
+    """An episode's response plot (a spatial body's with its ground trace, a hop's with its hop plot) in
+    ``out``; returns the response plot's path."""
+    if base.body.floating:
+        columns = [base.observation_names.index(f"q_{j}") for j in base.torque_joint_names]
+        trajectory.joint_angles = [q[columns] for q in trajectory.q]
+        ground_trace(trajectory, base.body.pad_names, title, out / f"{prefix}-trace.png")
+        return spatial_response_plot(trajectory, base.torque_joint_names, base.body.pad_names, title,
+                                     out / f"{prefix}-response.png")
+    if base.task.reference == "hopping":
+        hop_plot(trajectory, base.terrain.height, base.params.total_mass * GRAVITY, title, out / f"{prefix}-hop.png")
+    return response_plot(trajectory, base.body.link_names, base.torque_joint_names, base.body.pad_names, title,
+                         out / f"{prefix}-response.png")
 

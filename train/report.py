@@ -49,7 +49,7 @@ VARIANTS = {
     "b3d": {"stairs": (("random, up", {"direction": "up"}),)},
 }
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
-QUICK_FRAME_EVERY = 12  # in a quick report's GIFs (10 frames/s): the rendering is a third of a film's time
+QUICK_FRAME_EVERY = 24  # in a quick report's GIFs (5 frames/s): rendering is most of a quick film's time
 RANDOM_EPISODES = 100  # uniform-random episodes per id (`bipeds eval --policy random` runs more)
 SWEEP_SEEDS = 20  # episodes per cell of every rate the report prints: one episode moves a cell by 5 %
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
@@ -169,23 +169,24 @@ def spatial_design_lines(body: str) -> list[str]:
     return lines
 
 
-def _media(eid: str, scenario: str, seed: int, out: Path, frame_every: int = FRAME_EVERY) -> dict:
+def _media(eid: str, scenario: str, seed: int, out: Path, frame_every: int = FRAME_EVERY,
+           figures: bool = True) -> dict:
     stem = eid.split("/")[1]
     metrics, (plot, strip, animation) = episode_media(
         eid, reference_policy, seed, out, stem, f"{eid} ({scenario}, seed {seed}): reference policy",
-        {"scenario": scenario}, frame_every)
+        {"scenario": scenario}, frame_every, figures)
     trace, hop = out / f"{stem}-trace.png", out / f"{stem}-hop.png"
-    return {"plot": plot.name, "strip": strip.name, "gif": animation.name, "scenario": scenario,
+    return {"plot": plot.name if plot else None, "strip": strip.name, "gif": animation.name, "scenario": scenario,
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance,
             "trace": trace.name if trace.exists() else None, "hop": hop.name if hop.exists() else None,
             "result": summarise(eid, {"scenario": scenario}, [episode_row(metrics)])}
 
 
 def _media_job(job: tuple) -> dict:
-    """One id's filmed episode, its plots and GIF written into ``out``: a worker's job."""
-    eid, scenario, seed, out, frame_every = job
+    """One id's filmed episode, its plots (with ``figures``) and GIF written into ``out``: a worker's job."""
+    eid, scenario, seed, out, frame_every, figures = job
     register_all()
-    return _media(eid, scenario, seed, Path(out), frame_every)
+    return _media(eid, scenario, seed, Path(out), frame_every, figures)
 
 
 def sweep_speed(result: dict, key: str) -> str:
@@ -358,8 +359,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                            media: bool = True, workers: int = 1, ray: str | None = None, quick: bool = False) -> Path:
     """Evaluate the reference policy on every id and write ``out/README.md`` (episodes in ``workers``
     processes, or as Ray tasks on the cluster at ``ray``; the figures do not depend on where).  ``quick``:
-    a first look: each id's scenarios (and with ``media`` its film), no task variants, gait section, thesis
-    ground model or sweeps."""
+    a first look: each id's scenarios (and with ``media`` its film: the image strip and the GIF, no plots), no
+    task variants, gait section, thesis ground model or sweeps."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.time()
@@ -367,8 +368,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     ground, sweeps, randoms = ([], [], []) if quick else (_ground_cells(seed, episodes), _sweep_cells(seed),
                                                          _random_cells(seed))
     frame_every = QUICK_FRAME_EVERY if quick else FRAME_EVERY
-    filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out), frame_every)
-              for body, task in JOBS] if media else []  # the first named scenario where there is one
+    filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out), frame_every,
+               not quick) for body, task in JOBS] if media else []  # the first named scenario where there is one
     films = run_jobs(_media_job, filmed, workers, None, "media")  # here: a Ray task would write elsewhere
     # a film is one episode of its scenario at the first seed: the cell of that episode alone takes it
     shot = {cell_key((eid, (seed,), {"scenario": scenario})): film["result"]
@@ -417,7 +418,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
                 "balanced" if m["success"] else "not balanced")
             ttb = "" if m["time_to_balance"] is None else f", balanced from t = {m['time_to_balance']:.2f} s"
             lines += [f"### `{eid}` — {m['scenario']} scenario ({outcome}{ttb})", "",
-                      f"![{eid} image sequence]({m['strip']})", "", f"![{eid} response]({m['plot']})", "",
+                      f"![{eid} image sequence]({m['strip']})", "",
+                      *([f"![{eid} response]({m['plot']})", ""] if m["plot"] else []),
                       *([f"![{eid} ground trace]({m['trace']})", ""] if m.get("trace") else []),
                       *([f"![{eid} hop height, speed and ground force]({m['hop']})", ""] if m.get("hop") else []),
                       f"Animation: [{m['gif']}]({m['gif']})", ""]
