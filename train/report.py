@@ -49,7 +49,8 @@ VARIANTS = {
     "b3d": {"stairs": (("random, up", {"direction": "up"}),)},
 }
 FRAME_EVERY = 6  # control steps between GIF frames (20 frames/s at the default dt)
-QUICK_FRAME_EVERY = 24  # in a quick report's GIFs (5 frames/s): rendering is most of a quick film's time
+# a quick report's film: its GIF at 5 frames/s and its strip, 240 x 180, no plots (rendering is most of its time)
+QUICK_FRAME_EVERY, QUICK_FRAME_SIZE = 24, {"width": 240, "height": 180}
 RANDOM_EPISODES = 100  # uniform-random episodes per id (`bipeds eval --policy random` runs more)
 SWEEP_SEEDS = 20  # episodes per cell of every rate the report prints: one episode moves a cell by 5 %
 # where the reference policy stops working: friction (6.2.5), slope, landing speed
@@ -169,12 +170,14 @@ def spatial_design_lines(body: str) -> list[str]:
     return lines
 
 
-def _media(eid: str, scenario: str, seed: int, out: Path, frame_every: int = FRAME_EVERY,
-           figures: bool = True) -> dict:
+def _media(eid: str, scenario: str, seed: int, out: Path, quick: bool = False) -> dict:
+    """One id's filmed episode: its plots, strip and GIF in ``out`` (a quick report's film: see
+    ``QUICK_FRAME_SIZE``)."""
     stem = eid.split("/")[1]
     metrics, (plot, strip, animation) = episode_media(
         eid, reference_policy, seed, out, stem, f"{eid} ({scenario}, seed {seed}): reference policy",
-        {"scenario": scenario}, frame_every, figures)
+        {"scenario": scenario, **(QUICK_FRAME_SIZE if quick else {})}, QUICK_FRAME_EVERY if quick else FRAME_EVERY,
+        figures=not quick)
     trace, hop = out / f"{stem}-trace.png", out / f"{stem}-hop.png"
     return {"plot": plot.name if plot else None, "strip": strip.name, "gif": animation.name, "scenario": scenario,
             "success": metrics.is_success, "time_to_balance": metrics.time_to_balance,
@@ -183,10 +186,10 @@ def _media(eid: str, scenario: str, seed: int, out: Path, frame_every: int = FRA
 
 
 def _media_job(job: tuple) -> dict:
-    """One id's filmed episode, its plots (with ``figures``) and GIF written into ``out``: a worker's job."""
-    eid, scenario, seed, out, frame_every, figures = job
+    """One id's filmed episode, its plots and GIF written into ``out``: a worker's job."""
+    eid, scenario, seed, out, quick = job
     register_all()
-    return _media(eid, scenario, seed, Path(out), frame_every, figures)
+    return _media(eid, scenario, seed, Path(out), quick)
 
 
 def sweep_speed(result: dict, key: str) -> str:
@@ -367,9 +370,8 @@ def write_reference_report(out: Path = Path("reports/reference"), episodes: int 
     table = _table_cells(seed, episodes, variants=not quick)
     ground, sweeps, randoms = ([], [], []) if quick else (_ground_cells(seed, episodes), _sweep_cells(seed),
                                                          _random_cells(seed))
-    frame_every = QUICK_FRAME_EVERY if quick else FRAME_EVERY
-    filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out), frame_every,
-               not quick) for body, task in JOBS] if media else []  # the first named scenario where there is one
+    filmed = [(env_id(body, task), (*named_scenarios(body, task), "random")[0], seed, str(out), quick)
+              for body, task in JOBS] if media else []  # the first named scenario where there is one
     films = run_jobs(_media_job, filmed, workers, None, "media")  # here: a Ray task would write elsewhere
     # a film is one episode of its scenario at the first seed: the cell of that episode alone takes it
     shot = {cell_key((eid, (seed,), {"scenario": scenario})): film["result"]
