@@ -83,7 +83,8 @@ def speed_sweep_walk(target_speed: float) -> dict:
 WALK_SWEEPS = {
     f"target_speed m/s (walk over max({SPEED_SWEEP_DISTANCE:g} m, {SPEED_SWEEP_TIME:g} s at the command); "
     "in brackets the mean judged speed)": ("walk", "target_speed", (0.3, 0.5, 0.8, 1.0, 1.2), speed_sweep_walk),
-    "slope_deg (walk on the incline)": ("incline", "slope_deg", (-10.0, -5.0, -2.0, 2.0, 5.0, 8.0), {}),
+    "slope_deg (walk on the incline)": ("incline", "slope_deg",
+                                        (-15.0, -12.0, -10.0, -5.0, -2.0, 2.0, 5.0, 8.0, 12.0, 15.0), {}),
 }
 
 
