@@ -45,6 +45,18 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   integration band; yielding 0.4 of the gradient times the travel
   since each touchdown, as on a slope, it ran down the flight at 0.9 m/s;
   b2d-3link's extensions do not yield there: it cost 30 points);
+  uphill, steeper than ``PUSH_SLOPE``, the stance knee does the climb's work
+  (a point foot and a passive ankle give no push-off, and each step lifts the
+  body by its length times the gradient): from touchdown the hip rises
+  parallel to the slope, the leg first no longer than it landed and on the
+  slope's line through nominal length ``PUSH_LEAD`` ahead of the foot, until
+  it is back at its nominal length (16 seeds: at 8 deg b2d-5link 0 -> 7 and
+  b2d-7link 0 -> 9, held-out seeds 100-115 0 -> 3 and 0 -> 5, walking down
+  backwards or running away without it; at 7 deg 1 -> 8 and 0 -> 11, at 10
+  deg 0 -> 2 and 0 -> 1; most that still miss climb too fast, 0.7-0.9 m/s
+  for 0.5, the foot landing short on the rising ground; below ``PUSH_SLOPE``
+  the falling body pays the climb, and pushing from 2 deg cost b3d-7link's
+  twin 9 of 16 walks up 5 deg);
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -118,6 +130,8 @@ MAX_YIELD_KNEE = 1.0  # rad, the most the stance knee flexes when yielding downh
 VAULT_LIMIT = 1.0
 MIN_VAULT_TIME = 0.05  # s of the step before its mean speed counts
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
+PUSH_SLOPE = math.radians(6.0)  # uphill slope estimate at touchdown above which the stance knee pushes
+PUSH_LEAD = 0.2  # m the CG leads the stance foot by when the push's slope line reaches the nominal leg length
 
 
 def tracking(kind: str, reference, value: float, rate: float) -> float:
@@ -187,6 +201,7 @@ class Phase:
     liftoff_point: tuple = (0.0, 0.0)  # (x, z) of the swing leg's end point when its foot lifted
     touchdown_x: float | None = None  # m, the CG's x when the stance foot touched down
     touchdown_time: float = 0.0  # s, when it did
+    push_from: float | None = None  # m (<= 0), the stance leg's length less nominal at touchdown, when it pushes uphill
 
     @property
     def swing(self) -> str:
@@ -303,6 +318,7 @@ class WalkingReference:
             phase.stance, phase.double, phase.time = phase.swing, True, 0.0
             phase.touchdown_x = float(self.kin.center_of_mass(q, qd)[0][0])
             phase.touchdown_time = self._time
+            phase.push_from = self._push_from(frames, phase.stance)
         # while the rear foot touches it is a support whose load ramps to zero (unloading, Fig 5.7)
         rear_down = on_ground[phase.swing] and not phase.lifted
         goals, strokes = self._goals(q, qd, frames, phase, rear_down, on_ground[phase.swing])
@@ -417,6 +433,8 @@ class WalkingReference:
             sink, sink_rate = self._stairs_sink(float(cg[0]), speed, stance_foot[0], stance_leg.knee is not None)
         else:
             sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope)
+            if phase.push_from is not None and slope > MIN_YIELD_SLOPE:
+                sink, sink_rate = self._uphill_push(phase, float(cg[0]), speed, stance_foot[0], slope)
         strokes = {seg.joint: 0.0 for seg in self._extensions}
         if swinging:
             # the swing phase s runs 0 -> 1 as the stance leg turns from its liftoff angle to the mirror
@@ -471,6 +489,25 @@ class WalkingReference:
             return 0.0, 0.0
         gradient = math.tan(slope)
         return gradient * travelled, gradient * speed
+
+    def _push_from(self, frames, stance: str) -> float | None:
+        """At a touchdown: how much shorter than nominal (m, <= 0) the new stance leg landed, where its knee
+        pushes uphill (a slope estimate steeper than ``PUSH_SLOPE``); None where it does not."""
+        leg = self._legs[stance]
+        if leg.knee is None or self.slope_estimate() <= PUSH_SLOPE:
+            return None
+        hip, end = frames[leg.upper][:2], self._end_point(frames, stance)
+        return min(math.hypot(end[0] - hip[0], end[1] - hip[1]) - leg.length(STANCE_KNEE), 0.0)
+
+    def _uphill_push(self, phase: Phase, cg_x: float, speed: float, foot_x: float, slope: float) -> tuple[float, float]:
+        """How far (m, and at what rate) the pushing stance leg stays below its nominal length uphill: the hip
+        rises parallel to the slope from touchdown, never longer than the leg landed and on the slope's line
+        through nominal length ``PUSH_LEAD`` ahead of the foot, until the leg is back at nominal."""
+        gradient = math.tan(slope)
+        line = gradient * (cg_x - foot_x - PUSH_LEAD)
+        landed = phase.push_from + gradient * max(cg_x - phase.touchdown_x, 0.0)
+        sink = min(line, landed)
+        return (sink, gradient * speed) if sink < 0.0 else (0.0, 0.0)
 
     def _stairs_sink(self, cg_x: float, speed: float, foot_x: float, knee: bool) -> tuple[float, float]:
         """Down a flight, how far (m, and at what rate) a stance knee yields below its nominal length: the
