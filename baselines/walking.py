@@ -56,7 +56,9 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   deg 0 -> 2 and 0 -> 1; most that still miss climb too fast, 0.7-0.9 m/s
   for 0.5, the foot landing short on the rising ground; below ``PUSH_SLOPE``
   the falling body pays the climb, and pushing from 2 deg cost b3d-7link's
-  twin 9 of 16 walks up 5 deg);
+  twin 9 of 16 walks up 5 deg; the standing start's first slope estimate,
+  from footholds a few cm apart, can read above it on a 5 deg slope, where the
+  push costs b2d-5link 2 of 20 seeds);
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
