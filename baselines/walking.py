@@ -51,7 +51,7 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   parallel to the slope, the leg first no longer than it landed and on the
   slope's line through nominal length ``PUSH_LEAD`` ahead of the foot, until
   it is back at its nominal length (16 seeds: at 8 deg b2d-5link 0 -> 7 and
-  b2d-7link 0 -> 9, held-out seeds 100-115 0 -> 3 and 0 -> 5, walking down
+  b2d-7link 0 -> 8, held-out seeds 100-115 0 -> 3 and 0 -> 5, walking down
   backwards or running away without it; at 7 deg 1 -> 8 and 0 -> 11, at 10
   deg 0 -> 2 and 0 -> 1; most that still miss climb too fast, 0.7-0.9 m/s
   for 0.5, the foot landing short on the rising ground; below ``PUSH_SLOPE``
@@ -433,10 +433,10 @@ class WalkingReference:
         stance_leg = self._legs[stance]
         if self.stairs is not None:
             sink, sink_rate = self._stairs_sink(float(cg[0]), speed, stance_foot[0], stance_leg.knee is not None)
+        elif phase.push_from is not None and slope > MIN_YIELD_SLOPE:
+            sink, sink_rate = self._uphill_push(phase, float(cg[0]), speed, stance_foot[0], slope)
         else:
             sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope)
-            if phase.push_from is not None and slope > MIN_YIELD_SLOPE:
-                sink, sink_rate = self._uphill_push(phase, float(cg[0]), speed, stance_foot[0], slope)
         strokes = {seg.joint: 0.0 for seg in self._extensions}
         if swinging:
             # the swing phase s runs 0 -> 1 as the stance leg turns from its liftoff angle to the mirror

@@ -273,9 +273,9 @@ def test_reference_walks_uphill(body):
 @pytest.mark.parametrize("body", ["b2d-5link", "b2d-7link"])
 @pytest.mark.parametrize("seed", [4, 5])
 def test_the_stance_knee_pushes_the_walker_up_8_degrees(body, seed):
-    """Without the knee's push (point feet, or a passive ankle, give the walker none) both walkers turned round
-    and walked down backwards, or ran away, on every one of seeds 0-15; with it b2d-5link climbs 7 of them and
-    b2d-7link 9 (these two fell short of the distance or the speed before)."""
+    """Without the knee's push (point feet, or a passive ankle, give the walker none) both walkers turn round
+    and walk down backwards, or run away, or fall short of the distance or the speed, on every one of seeds
+    0-15; with it b2d-5link climbs 7 of them and b2d-7link 8, seeds 4 and 5 among them."""
     metrics, _ = run_reference(body, "incline", seed, slope_deg=8.0)
     assert metrics.is_success
 
