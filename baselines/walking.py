@@ -4,7 +4,9 @@ Regions and phases (Fig 5.7): *double support* (``DOUBLE_SUPPORT_TIME`` after
 a touchdown, less when fast: ``DOUBLE_SUPPORT_TRAVEL``; the front leg
 loading, the rear one unloading, its share of the weight ramped to zero)
 and *single support* (the stance leg carrying the body; the rear foot first
-lifted off, its knee folded or its extension retracted, then *swing* and
+lifted off, its knee folded or its extension retracted, or, still touching,
+slid ``DRAG`` forward: on a slope the folding knee can drag it up the rising
+ground until the body falls over it, b2d-5link at 5 deg on 2 of 20 seeds; then *swing* and
 *extension*: the foot carried on a lifted path to its touchdown point).  A
 touchdown of the swing foot swaps the legs: after ``MIN_SWING_TIME``, or at
 once if the stance foot has left the ground and the swing foot carries the
@@ -50,15 +52,17 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   body by its length times the gradient): from touchdown the hip rises
   parallel to the slope, the leg first no longer than it landed and on the
   slope's line through nominal length ``PUSH_LEAD`` ahead of the foot, until
-  it is back at its nominal length (16 seeds: at 8 deg b2d-5link 0 -> 7 and
-  b2d-7link 0 -> 8, held-out seeds 100-115 0 -> 3 and 0 -> 5, walking down
-  backwards or running away without it; at 7 deg 1 -> 8 and 0 -> 11, at 10
-  deg 0 -> 2 and 0 -> 1; most that still miss climb too fast, 0.7-0.9 m/s
-  for 0.5, the foot landing short on the rising ground; below ``PUSH_SLOPE``
-  the falling body pays the climb, and pushing from 2 deg cost b3d-7link's
-  twin 9 of 16 walks up 5 deg; the standing start's first slope estimate,
-  from footholds a few cm apart, can read above it on a 5 deg slope, where the
-  push costs b2d-5link 2 of 20 seeds);
+  it is back at its nominal length, while the swing foot is aimed
+  ``PUSH_AIM`` of the slope's rise above the stance foot (seeds 0-19: at 8
+  deg b2d-5link and b2d-7link climb 14 each, held-out seeds 100-119 7 and
+  15, at 7 deg 13 and 15, at 10 deg 8 and 12; with neither none of 16 seeds
+  climbed 8 deg, walking down backwards or running away; the aim alone
+  bought 8 deg 8 -> 14 and 9 -> 14 and 10 deg 2 -> 8 and 1 -> 12, climbers
+  at 0.7-1.0 m/s for 0.5 no longer landing short of the rising ground, and
+  it slows b2d-5link's backward starters below the speed, seeds 4-7 at 8
+  deg, 0.23-0.32 m/s; aimed at the whole rise, b2d-7link climbs 8 of 20);
+  below ``PUSH_SLOPE`` the falling body pays the climb, and pushing from 2
+  deg cost b3d-7link's twin 9 of 16 walks up 5 deg;
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -109,6 +113,7 @@ LOADED_EXTENSION_SPEED = 0.1  # m/s at most for an extension whose foot bears we
 MIN_SPAN = 0.15  # rad, the least stance-leg travel a swing phase is spread over
 MAX_SWING_TIME = 0.6  # s within which every swing reaches its touchdown point
 MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
+DRAG = 0.05  # m a rear foot still touching slides forward of where it stood before it counts as lifted
 NEUTRAL_FRACTION = 0.6  # of the capture point v sqrt(h / g): a foot there lets the CG vault over it
 K_SPEED_INTEGRAL = 0.2  # 1/s, foot placement per m of accumulated speed error (removes the steady offset)
 MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
@@ -134,6 +139,7 @@ MIN_VAULT_TIME = 0.05  # s of the step before its mean speed counts
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 PUSH_SLOPE = math.radians(6.0)  # uphill slope estimate at touchdown above which the stance knee pushes
 PUSH_LEAD = 0.2  # m the CG leads the stance foot by when the push's slope line reaches the nominal leg length
+PUSH_AIM = 0.5  # of the slope's rise from the stance foot the swing foot of a pushing stance is aimed above
 
 
 def tracking(kind: str, reference, value: float, rate: float) -> float:
@@ -203,6 +209,7 @@ class Phase:
     liftoff_point: tuple = (0.0, 0.0)  # (x, z) of the swing leg's end point when its foot lifted
     touchdown_x: float | None = None  # m, the CG's x when the stance foot touched down
     touchdown_time: float = 0.0  # s, when it did
+    rear_x: float = 0.0  # m, the rear foot's x when double support ended
     push_from: float | None = None  # m (<= 0), the stance leg's length less nominal at touchdown, when it pushes uphill
 
     @property
@@ -311,7 +318,9 @@ class WalkingReference:
         if phase.double and phase.time >= double_time:
             phase.double, phase.time, phase.lifted = False, 0.0, False
             phase.footholds = (phase.footholds + [self._foot(frames, phase.stance)])[-2:]  # settled, loaded
-        elif not phase.double and not phase.lifted and not on_ground[phase.swing]:
+            phase.rear_x = self._foot(frames, phase.swing)[0]
+        elif (not phase.double and not phase.lifted
+              and (not on_ground[phase.swing] or self._foot(frames, phase.swing)[0] - phase.rear_x > DRAG)):
             phase.lifted, phase.swing_time = True, 0.0
             phase.liftoff_point = self._end_point(frames, phase.swing)
             phase.stance_angle = self._leg_angle(frames, phase.stance)[0]
@@ -421,9 +430,12 @@ class WalkingReference:
             mean_speed = (float(cg[0]) - phase.touchdown_x) / elapsed
             reach = min(reach, VAULT_LIMIT * max(mean_speed, 0.0) * math.sqrt(height / GRAVITY))
         hip = frames[self._legs[swing].upper][:2]
-        touchdown = (float(cg[0]) + reach, self._end_point(frames, stance)[1])
-        touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical
         slope = self.slope_estimate()
+        end = self._end_point(frames, stance)
+        touchdown = (float(cg[0]) + reach, end[1])
+        if phase.push_from is not None:  # a climbing step: the foot aimed part way up the rising ground
+            touchdown = (touchdown[0], end[1] + PUSH_AIM * math.tan(slope) * (touchdown[0] - end[0]))
+        touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical
         # on stairs the footholds read a level tread or a step by turns: the body leans to the flight's mean slope
         lean_slope = self.stairs.mean_slope if self.stairs is not None else slope
         if self.stairs is None and not self.tuning.leans_back:

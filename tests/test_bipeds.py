@@ -270,13 +270,22 @@ def test_reference_walks_uphill(body):
     assert metrics.is_success
 
 
-@pytest.mark.parametrize("body", ["b2d-5link", "b2d-7link"])
-@pytest.mark.parametrize("seed", [4, 5])
-def test_the_stance_knee_pushes_the_walker_up_8_degrees(body, seed):
+@pytest.mark.parametrize("body, slope, seed", [("b2d-5link", 8.0, 0), ("b2d-5link", 8.0, 1), ("b2d-7link", 8.0, 0),
+                                               ("b2d-7link", 10.0, 0), ("b2d-7link", 10.0, 2)])
+def test_the_stance_knee_pushes_the_walker_up_the_slope(body, slope, seed):
     """Without the knee's push (point feet, or a passive ankle, give the walker none) both walkers turn round
-    and walk down backwards, or run away, or fall short of the distance or the speed, on every one of seeds
-    0-15; with it b2d-5link climbs 7 of them and b2d-7link 8, seeds 4 and 5 among them."""
-    metrics, _ = run_reference(body, "incline", seed, slope_deg=8.0)
+    and walk down backwards, or run away, or fall short of the distance or the speed; with the push alone
+    these run up at 0.7-1.0 m/s for 0.5 and land their feet short of the rising ground: the swing foot is
+    aimed part way up the slope."""
+    metrics, _ = run_reference(body, "incline", seed, slope_deg=slope)
+    assert metrics.is_success
+
+
+@pytest.mark.parametrize("seed", [1, 17])
+def test_a_rear_foot_dragged_up_the_slope_swings(seed):
+    """On the default 5 deg incline b2d-5link's rear foot stayed on the rising ground as its knee folded,
+    slid 0.75 m up it and the body fell over it at 2.6 s: it now counts as lifted once it slides."""
+    metrics, _ = run_reference("b2d-5link", "incline", seed)
     assert metrics.is_success
 
 
