@@ -5,8 +5,9 @@ a touchdown, less when fast: ``DOUBLE_SUPPORT_TRAVEL``; the front leg
 loading, the rear one unloading, its share of the weight ramped to zero)
 and *single support* (the stance leg carrying the body; the rear foot first
 lifted off, its knee folded or its extension retracted, or, still touching,
-slid ``DRAG`` forward: on a slope the folding knee can drag it up the rising
-ground until the body falls over it, b2d-5link at 5 deg on 2 of 20 seeds; then *swing* and
+slid ``DRAG`` forward: the folding knee can drag it up a rising slope until
+the body falls over it (without the rule b2d-5link fell so on 2 of 20 seeds
+at 5 deg); then *swing* and
 *extension*: the foot carried on a lifted path to its touchdown point).  A
 touchdown of the swing foot swaps the legs: after ``MIN_SWING_TIME``, or at
 once if the stance foot has left the ground and the swing foot carries the
@@ -52,17 +53,17 @@ Goals chosen by the state machine (the regulator method of 5.7.3):
   body by its length times the gradient): from touchdown the hip rises
   parallel to the slope, the leg first no longer than it landed and on the
   slope's line through nominal length ``PUSH_LEAD`` ahead of the foot, until
-  it is back at its nominal length, while the swing foot is aimed
-  ``PUSH_AIM`` of the slope's rise above the stance foot (seeds 0-19: at 8
-  deg b2d-5link and b2d-7link climb 14 each, held-out seeds 100-119 7 and
-  15, at 7 deg 13 and 15, at 10 deg 8 and 12; with neither none of 16 seeds
-  climbed 8 deg, walking down backwards or running away; the aim alone
-  bought 8 deg 8 -> 14 and 9 -> 14 and 10 deg 2 -> 8 and 1 -> 12, climbers
-  at 0.7-1.0 m/s for 0.5 no longer landing short of the rising ground, and
-  it slows b2d-5link's backward starters below the speed, seeds 4-7 at 8
-  deg, 0.23-0.32 m/s; aimed at the whole rise, b2d-7link climbs 8 of 20);
-  below ``PUSH_SLOPE`` the falling body pays the climb, and pushing from 2
-  deg cost b3d-7link's twin 9 of 16 walks up 5 deg;
+  it is back at its nominal length, while the swing foot's touchdown point
+  is raised ``PUSH_AIM`` times the slope's rise from the stance leg's end
+  point to it (seeds 0-19: at 8 deg b2d-5link and b2d-7link climb 14 each,
+  held-out seeds 100-119 7 and 15, at 7 deg 13 and 15, at 10 deg 8 and 12;
+  with neither, none of 16 seeds climbs 8 deg: the walkers walk down
+  backwards or run away; the push alone climbs 8 deg on 8 and 9, 10 deg on
+  2 and 1, climbers at 0.7-1.0 m/s for 0.5 landing short of the rising
+  ground; the aim slows b2d-5link's backward starters, seeds 4-7 at 8 deg,
+  below the speed, 0.23-0.32 m/s); below ``PUSH_SLOPE`` the falling body
+  pays the climb, and pushing from 2 deg cost b3d-7link's twin 9 of 16
+  walks up 5 deg;
   a swing foot level with the ground; the stance ankle passive;
 * extensions (b2d-3link): a loaded one lengthens at most
   ``LOADED_EXTENSION_SPEED`` (a faster stroke under load throws the light body
@@ -113,7 +114,7 @@ LOADED_EXTENSION_SPEED = 0.1  # m/s at most for an extension whose foot bears we
 MIN_SPAN = 0.15  # rad, the least stance-leg travel a swing phase is spread over
 MAX_SWING_TIME = 0.6  # s within which every swing reaches its touchdown point
 MIN_SWING_TIME = 0.2  # s before a swing foot's contact counts as a touchdown
-DRAG = 0.05  # m a rear foot still touching slides forward of where it stood before it counts as lifted
+DRAG = 0.05  # m a rear foot still touching slides forward (never back) of where it stood before it counts as lifted
 NEUTRAL_FRACTION = 0.6  # of the capture point v sqrt(h / g): a foot there lets the CG vault over it
 K_SPEED_INTEGRAL = 0.2  # 1/s, foot placement per m of accumulated speed error (removes the steady offset)
 MAX_SPEED_INTEGRAL = 0.5  # m, bound on that accumulated error
@@ -139,7 +140,7 @@ MIN_VAULT_TIME = 0.05  # s of the step before its mean speed counts
 LEAN_PER_SLOPE = 0.5  # rad of forward body lean per rad of uphill slope (6.3.4)
 PUSH_SLOPE = math.radians(6.0)  # uphill slope estimate at touchdown above which the stance knee pushes
 PUSH_LEAD = 0.2  # m the CG leads the stance foot by when the push's slope line reaches the nominal leg length
-PUSH_AIM = 0.5  # of the slope's rise from the stance foot the swing foot of a pushing stance is aimed above
+PUSH_AIM = 0.5  # of the slope's rise from the stance leg's end to the touchdown point a pushing step aims above it
 
 
 def tracking(kind: str, reference, value: float, rate: float) -> float:
@@ -433,7 +434,8 @@ class WalkingReference:
         slope = self.slope_estimate()
         end = self._end_point(frames, stance)
         touchdown = (float(cg[0]) + reach, end[1])
-        if phase.push_from is not None:  # a climbing step: the foot aimed part way up the rising ground
+        pushing = self.stairs is None and phase.push_from is not None and slope > MIN_YIELD_SLOPE
+        if pushing:  # a climbing step: the foot aimed part way up the rising ground
             touchdown = (touchdown[0], end[1] + PUSH_AIM * math.tan(slope) * (touchdown[0] - end[0]))
         touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical
         # on stairs the footholds read a level tread or a step by turns: the body leans to the flight's mean slope
@@ -445,7 +447,7 @@ class WalkingReference:
         stance_leg = self._legs[stance]
         if self.stairs is not None:
             sink, sink_rate = self._stairs_sink(float(cg[0]), speed, stance_foot[0], stance_leg.knee is not None)
-        elif phase.push_from is not None and slope > MIN_YIELD_SLOPE:
+        elif pushing:
             sink, sink_rate = self._uphill_push(phase, float(cg[0]), speed, stance_foot[0], slope)
         else:
             sink, sink_rate = self._downhill_sink(phase, float(cg[0]), speed, slope)

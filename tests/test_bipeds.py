@@ -275,16 +275,17 @@ def test_reference_walks_uphill(body):
 def test_the_stance_knee_pushes_the_walker_up_the_slope(body, slope, seed):
     """Without the knee's push (point feet, or a passive ankle, give the walker none) both walkers turn round
     and walk down backwards, or run away, or fall short of the distance or the speed; with the push alone
-    these run up at 0.7-1.0 m/s for 0.5 and land their feet short of the rising ground: the swing foot is
-    aimed part way up the slope."""
+    four of these run up at 0.7-1.0 m/s for 0.5 and land their feet short of the rising ground, which the
+    swing foot's aim part way up the slope prevents."""
     metrics, _ = run_reference(body, "incline", seed, slope_deg=slope)
     assert metrics.is_success
 
 
 @pytest.mark.parametrize("seed", [1, 17])
 def test_a_rear_foot_dragged_up_the_slope_swings(seed):
-    """On the default 5 deg incline b2d-5link's rear foot stayed on the rising ground as its knee folded,
-    slid 0.75 m up it and the body fell over it at 2.6 s: it now counts as lifted once it slides."""
+    """On the default 5 deg incline b2d-5link's folding knee drags the rear foot up the rising ground, which
+    never counted as lifted unless it left the ground, until the body fell over it at 2.6 s; sliding
+    ``DRAG`` forward it counts as lifted and swings."""
     metrics, _ = run_reference("b2d-5link", "incline", seed)
     assert metrics.is_success
 
