@@ -432,11 +432,12 @@ class WalkingReference:
             reach = min(reach, VAULT_LIMIT * max(mean_speed, 0.0) * math.sqrt(height / GRAVITY))
         hip = frames[self._legs[swing].upper][:2]
         slope = self.slope_estimate()
-        end = self._end_point(frames, stance)
-        touchdown = (float(cg[0]) + reach, end[1])
         pushing = self.stairs is None and phase.push_from is not None and slope > MIN_YIELD_SLOPE
-        if pushing:  # a climbing step: the foot aimed part way up the rising ground
-            touchdown = (touchdown[0], end[1] + PUSH_AIM * math.tan(slope) * (touchdown[0] - end[0]))
+        end = self._end_point(frames, stance)
+        landing_x = float(cg[0]) + reach
+        # a climbing step aims its foot part way up the rising ground
+        rise = PUSH_AIM * math.tan(slope) * (landing_x - end[0]) if pushing else 0.0
+        touchdown = (landing_x, end[1] + rise)
         touchdown_angle = math.atan2(touchdown[0] - hip[0], hip[1] - touchdown[1])  # forward of vertical
         # on stairs the footholds read a level tread or a step by turns: the body leans to the flight's mean slope
         lean_slope = self.stairs.mean_slope if self.stairs is not None else slope

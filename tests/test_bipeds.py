@@ -283,9 +283,9 @@ def test_the_stance_knee_pushes_the_walker_up_the_slope(body, slope, seed):
 
 @pytest.mark.parametrize("seed", [1, 17])
 def test_a_rear_foot_dragged_up_the_slope_swings(seed):
-    """On the default 5 deg incline b2d-5link's folding knee drags the rear foot up the rising ground, which
-    never counted as lifted unless it left the ground, until the body fell over it at 2.6 s; sliding
-    ``DRAG`` forward it counts as lifted and swings."""
+    """On the default 5 deg incline (seeds 1 and 17) b2d-5link's folding knee drags the rear foot up the
+    rising ground with its contact on; a foot that slides ``DRAG`` forward counts as lifted and swings,
+    where a swing that waits for the foot to leave the ground lets the body fall over it at 2.6 s."""
     metrics, _ = run_reference("b2d-5link", "incline", seed)
     assert metrics.is_success
 
